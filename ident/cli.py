@@ -554,7 +554,7 @@ def build_parser():
     ssub = p.add_subparsers(dest="study", parser_class=_Parser)
     ssub.required = True
     for name, text in (("loo", "refit without each trial and predict it (DIR/loo.json)"),
-                       ("particulars", ("refit with particulars scaled by 1 -/+ STEP % "
+                       ("particulars", ("refit with particulars scaled by 1 -/+ STEP %% "
                                         "(DIR/particulars.json)"))):
         q = ssub.add_parser(name, help=text)
         add_fit_options(q)

@@ -44,6 +44,13 @@ PRIOR_REL = 0.3  # default prior std: 30 % of the nominal value ...
 PRIOR_ABS_MIN = 0.01  # ... but at least this (in the parameter's unit)
 SOLVER_OPTIONS = {}  # extra nlpsol options (benchmarks, experiments)
 GAUSS_NEWTON = True  # Gauss-Newton Hessian of the Lagrangian instead of the exact one
+FORWARD_FD_STEP = 1e-3  # central-difference step of a forward-simulated trial, in prior std
+POLISH_MAX_STEPS = 10  # reduced-space Newton steps after IPOPT stopped short (see _NLP.polish)
+# the polish has converged when the estimated distance to the minimum, EDM = decrement / 2,
+# is below MINUIT's default criterion for a chi-square objective (MIGRAD: EDM < 0.001 x
+# tolerance 0.1 x UP 1), i.e. the parameters within about 0.014 posterior std of it
+POLISH_DECREMENT = 2e-4
+POLISH_FD_STEP = 1e-4  # central-difference step of the reduced Hessian, in prior std
 VERIFY_REL, VERIFY_SIGMA = 2e-3, 0.05  # verification: |NLP - simulator| <= max(rel |value|, k sigma)
 
 
@@ -85,7 +92,8 @@ class FitResult:
 
     @property
     def success(self):
-        return bool(self.solver.get("ipopt_success")) and bool(self.verification.get("ok"))
+        converged = self.solver.get("converged", self.solver.get("ipopt_success"))
+        return bool(converged) and bool(self.verification.get("ok"))
 
     def values(self):
         """{name: fitted value} of the free parameters."""
@@ -133,16 +141,17 @@ def versions():
 
 
 # -- problem set-up ----------------------------------------------------------------------------
-def select_data(ts, trials, kinds):
+def select_data(ts, trials, kinds, forward=()):
     """The table values to fit, as DataPoints, for quantities of the given kinds, and the
     list of (trial, quantity) left out because the transcription cannot express them at phase
-    boundaries yet (reported in the result's notes, never silently)."""
+    boundaries yet (reported in the result's notes, never silently). A trial in `forward` is
+    fitted by forward simulation, so any quantity the simulator reports can be fitted."""
     data, skipped = [], []
     for t in trials:
         for q in t.measured:
             if q.kind not in kinds:
                 continue
-            if q.quantity not in FITTABLE.get(t.spec.kind, ()):
+            if t.id not in forward and q.quantity not in FITTABLE.get(t.spec.kind, ()):
                 skipped.append(f"{t.id}:{q.quantity}")
                 continue
             sigma = q.sigma if q.sigma is not None else default_sigma(q.quantity, q.target)
@@ -152,8 +161,12 @@ def select_data(ts, trials, kinds):
 
 def priors_for(ship, free, spec=None):
     """(mean, std) per free parameter: the ship's built-in value and PRIOR_REL of it (at least
-    PRIOR_ABS_MIN; for a nominal-zero parameter with bounds, a twentieth of its range), unless
-    `spec` (a trial file's fit.priors) gives std or rel."""
+    PRIOR_ABS_MIN for a non-dimensional one; for a nominal-zero parameter with bounds, a
+    twentieth of its range), unless `spec` (a trial file's fit.priors) gives std or rel.
+
+    The floor is for non-dimensional coefficients only: in a dimensional unit 0.01 means
+    nothing (a jet's 0.0017 m3/s/rpm got a prior std six times its value, and the fit's
+    scaling with it)."""
     spec = spec or {}
     out = {}
     for name in free:
@@ -162,7 +175,8 @@ def priors_for(ship, free, spec=None):
                             f"`shipident params {ship.name}`")
         par = ship.params[name]
         mean = par.value
-        std = max(PRIOR_REL * abs(mean), PRIOR_ABS_MIN)
+        floor = PRIOR_ABS_MIN if par.unit in ("-", "") else 0.0
+        std = max(PRIOR_REL * abs(mean), floor)
         if mean == 0 and par.lo is not None and par.hi is not None:
             # a correction with nominal 0 (a Froude-number coefficient, say): a twentieth of
             # its physical range, since 30 % of zero says nothing
@@ -171,7 +185,7 @@ def priors_for(ship, free, spec=None):
         if "std" in given:
             std = float(given["std"])
         elif "rel" in given:
-            std = max(float(given["rel"]) * abs(mean), PRIOR_ABS_MIN)
+            std = max(float(given["rel"]) * abs(mean), floor)
         if "mean" in given:
             mean = float(given["mean"])
         if not std > 0 or not math.isfinite(std):
@@ -241,17 +255,83 @@ class _Progress(ca.Callback):
         return [0]
 
 
-class _NLP:
-    """The multiple-shooting NLP of several trials sharing one ship's parameters."""
+class _Forward(ca.Callback):
+    """One trial fitted by single shooting: its table values (in `rows` order, (quantity,
+    index) pairs) from the forward simulator as a function of the whitened parameters z,
+    with central-difference derivatives (step FORWARD_FD_STEP prior std).
 
-    def __init__(self, ship, shootings, free, priors, data, prior_weight, approach_priors=None):
+    For trials whose model is not smooth enough for multiple shooting: the RoRo crash
+    stops, where the crash-stop program's latch, the governor's idle floor and the pitch
+    actuator's rate limit switch inside the intervals and IPOPT, given their exact but
+    switching interval Jacobians, oscillated for 300 iterations. The simulator integrates
+    through the switches with its own step, and differences taken over a finite step are
+    steadier than the pointwise derivatives. Also what fits a quantity no phase boundary
+    holds (the time to zero pitch). A run that fails (an event never reached) returns NaN,
+    which IPOPT treats as an evaluation error and steps back from."""
+
+    def __init__(self, name, ship, trial, free, mean, std, rows):
+        ca.Callback.__init__(self)
+        self.ship, self.trial, self.free, self.rows = ship, trial, list(free), list(rows)
+        self.mean, self.std = np.asarray(mean), np.asarray(std)
+        self.cache, self.runs = {}, 0
+        self.construct(name, {"enable_fd": True, "fd_method": "central",
+                              "fd_options": {"h": FORWARD_FD_STEP, "h_iter": False}})
+
+    def get_n_in(self):
+        return 1
+
+    def get_n_out(self):
+        return 1
+
+    def get_sparsity_in(self, i):
+        return ca.Sparsity.dense(len(self.free))
+
+    def get_sparsity_out(self, i):
+        return ca.Sparsity.dense(len(self.rows))
+
+    def values(self, z):
+        """The trial's values at z (NaN where the run fails), cached."""
+        key = tuple(np.round(np.asarray(z, dtype=float).ravel(), 14))
+        if key in self.cache:
+            return self.cache[key]
+        out = np.full(len(self.rows), np.nan)
+        try:
+            theta = self.mean + self.std * np.asarray(key)
+            s = self.ship.with_params(**dict(zip(self.free, theta)))
+            metrics = simulate(s, self.trial.spec, conditions=self.trial.conditions).metrics
+            self.runs += 1
+            for k, (q, index) in enumerate(self.rows):
+                v = metrics.get(q)
+                if isinstance(v, list):
+                    v = v[index - 1] if index and index <= len(v) else None
+                if v is not None:
+                    out[k] = v
+        except (ManoeuvreError, UserError):
+            pass
+        if len(self.cache) > 256:
+            self.cache.clear()
+        self.cache[key] = out
+        return out
+
+    def eval(self, arg):
+        return [ca.DM(self.values(np.asarray(arg[0]).ravel()))]
+
+
+class _NLP:
+    """The multiple-shooting NLP of several trials sharing one ship's parameters (and, for
+    trials listed as forward, their values by single shooting: `_Forward`)."""
+
+    def __init__(self, ship, shootings, free, priors, data, prior_weight, approach_priors=None,
+                 forward_trials=()):
         self.ship, self.shoots, self.free, self.data = ship, shootings, list(free), data
+        self.forward_trials = list(forward_trials)
         self.prior_weight = float(prior_weight)
         nfree = len(free)
         self.mean = np.array([priors[n][0] for n in free])
         self.std = np.array([priors[n][1] for n in free])
         # the track length is a state only if a fitted quantity needs it
-        track = any(d.quantity in TRACK for d in data)
+        fwd_ids = {t.id for t in self.forward_trials}
+        track = any(d.quantity in TRACK for d in data if d.trial not in fwd_ids)
         self.phi, self.phi_jac = interval_functions(
             ship.rhs, [ship.params.names.index(n) for n in free], track=track)
         names = list(ship.state_names)
@@ -361,19 +441,39 @@ class _NLP:
             for q, k in rows.items():
                 layout[tid, q] = [start + i for i in k] if isinstance(k, list) else start + k
             self.trial_vars[tid] = (tau, Xs, u0_var, n_var, uf_var)
+        self.forwards = []
+        for t in self.forward_trials:
+            pts = [d for d in data if d.trial == t.id]
+            rows = list(dict.fromkeys((d.quantity, d.index) for d in pts))
+            cb = _Forward(f"forward_{len(self.forwards)}", ship, t, free, self.mean, self.std,
+                          rows)
+            self.forwards.append(cb)
+            start = sum(m.numel() for m in models)
+            models.append(cb(z))
+            for k, (q, index) in enumerate(rows):
+                if index:
+                    lst = layout.setdefault((t.id, q), [])
+                    lst.extend([None] * (index - len(lst)))
+                    lst[index - 1] = start + k
+                else:
+                    layout[t.id, q] = start + k
         self.w = ca.vertcat(*w_parts)
         self.kinds = np.array(kinds)
         self.lbw, self.ubw = np.array(lbw, dtype=float), np.array(ubw, dtype=float)
-        # continuity X_{k+1} = Phi(X_k) of every interval of every trial, scaled
-        Xprev, U, H, X = (ca.horzcat(*[s[i] for s in shots]) for i in range(4))
-        E, S = (ca.DM(np.hstack([s[i] for s in shots])) for i in (4, 5))
-        args = (Xprev, U, theta, base, E, H)
-        g_other = ca.vertcat(*g)
-        self.g = ca.vertcat(ca.vec((self.phi.map(U.size2())(*args) - X) / S), g_other)
-        # the same constraints and their Jacobian from one pass of the interval Jacobians
-        Y, J = self._continuity_jacobian(args, X, S)
-        self.g_jac = ca.vertcat(ca.vec((Y - X) / S), g_other)
-        self.jac_g = ca.vertcat(J, ca.jacobian(g_other, self.w))
+        g_other = ca.vertcat(*g) if g else ca.MX(0, 1)
+        if shots:
+            # continuity X_{k+1} = Phi(X_k) of every interval of every trial, scaled
+            Xprev, U, H, X = (ca.horzcat(*[s[i] for s in shots]) for i in range(4))
+            E, S = (ca.DM(np.hstack([s[i] for s in shots])) for i in (4, 5))
+            args = (Xprev, U, theta, base, E, H)
+            self.g = ca.vertcat(ca.vec((self.phi.map(U.size2())(*args) - X) / S), g_other)
+            # the same constraints and their Jacobian from one pass of the interval Jacobians
+            Y, J = self._continuity_jacobian(args, X, S)
+            self.g_jac = ca.vertcat(ca.vec((Y - X) / S), g_other)
+            self.jac_g = ca.vertcat(J, ca.jacobian(g_other, self.w))
+        else:  # every trial by forward simulation: no constraints
+            self.g = self.g_jac = g_other
+            self.jac_g = ca.MX(0, self.w.numel())
         self.lbg = self.ubg = np.zeros(self.g.numel())
         sel = []
         for d in data:
@@ -474,7 +574,135 @@ class _NLP:
         return np.asarray(sol["x"]).ravel(), {
             "status": st.get("return_status"), "ipopt_success": bool(st.get("success")),
             "iterations": int(st.get("iter_count", cb.iter)), "wall_s": wall,
-            "objective": float(sol["f"])}
+            "objective": float(sol["f"]), "converged": bool(st.get("success"))}
+
+    def polish(self, w, ipopt, quiet=True, max_steps=None):
+        """A reduced-space Newton polish after IPOPT stopped short: (w, solver record).
+
+        With the Gauss-Newton Hessian IPOPT converges linearly where the residuals are large
+        (the constraints' curvature times their large multipliers is what it leaves out): the
+        catamaran's full fit crawled for hundreds of iterations at objective changes of 1e-7.
+        Here the state and phase variables are eliminated, as the covariance does: at fixed
+        z they are re-solved from the constraints by Newton's method (multiple shooting at
+        fixed parameters is a square, well-posed system), so the objective is a function of
+        z alone with its exact gradient 2 J^T r from `reduced_jacobian`. Its Hessian is taken
+        by central differences of that gradient (2 n_z + 1 solves a step), made positive
+        definite where it is not, and steps are searched back along the Newton direction
+        within the bounds; a parameter on its bound with the gradient pushing out stays
+        there. Converged when the Newton decrement g^T H^-1 g (twice the objective still to
+        gain, chi-square units) is below POLISH_DECREMENT (MINUIT's criterion) with the true
+        Hessian positive definite; otherwise the record says not converged, and why."""
+        max_steps = POLISH_MAX_STEPS if max_steps is None else max_steps
+        iz = np.flatnonzero(self.kinds == "z")
+        lo, hi = self.lbw[iz], self.ubw[iz]
+        rec = {"ipopt_status": ipopt["status"], "ipopt_iterations": ipopt["iterations"],
+               "objective_before": ipopt["objective"]}
+        t0 = time.perf_counter()
+
+        def evaluate(z, w_from):
+            w2 = w_from.copy()
+            w2[iz] = z
+            w2 = self._restore(w2)
+            if w2 is None:
+                return None
+            r, J, _ = self.reduced_jacobian(w2)
+            if not (np.all(np.isfinite(r)) and np.all(np.isfinite(J))):
+                return None
+            return w2, float(r @ r), 2.0 * J.T @ r
+
+        def done(converged, why, steps):
+            rec.update(steps=steps, converged=converged, reason=why,
+                       wall_s=time.perf_counter() - t0, objective=cur[1])
+            if not quiet:
+                sys.stderr.write(f"  reduced-space Newton polish: {why}\n")
+            solver = dict(ipopt)
+            solver.update(converged=converged, objective=cur[1], polish=rec,
+                          wall_s=ipopt["wall_s"] + rec["wall_s"])
+            if converged:
+                solver["status"] = "Converged_By_Reduced_Newton_Polish"
+            return cur[0], solver
+
+        cur = evaluate(w[iz], w)
+        if cur is None:
+            cur = (w, ipopt["objective"], None)
+            return done(False, "the constraints cannot be re-solved at IPOPT's last point", 0)
+        h = POLISH_FD_STEP
+        for step in range(max_steps):
+            w_c, f, g = cur
+            z = w_c[iz]
+            span = 1e-9 * np.maximum(1.0, np.abs(z))
+            held = ((z <= lo + span) & (g > 0)) | ((z >= hi - span) & (g < 0))
+            k_free = np.flatnonzero(~held)
+            n = len(k_free)
+            H = np.zeros((n, n))
+            for j, k in enumerate(k_free):
+                cols = []
+                for sgn in (1.0, -1.0):
+                    zk = z.copy()
+                    zk[k] += sgn * h
+                    res = evaluate(zk, w_c)
+                    if res is None:
+                        return done(False, f"the model cannot be evaluated {h:g} prior std "
+                                    f"from the point in {self.free[k]}", step)
+                    cols.append(res[2][k_free])
+                H[:, j] = (cols[0] - cols[1]) / (2 * h)
+            H = 0.5 * (H + H.T)
+            lam, V = np.linalg.eigh(H)
+            pd = bool(lam.min() > 0)
+            lam_m = np.maximum(np.abs(lam), 1e-8 * max(1.0, np.abs(lam).max()))
+            gf = g[k_free]
+            dz_f = -(V @ ((V.T @ gf) / lam_m))
+            decrement = float(-gf @ dz_f)
+            rec["decrement"] = decrement
+            rec["hessian_min_eig"] = float(lam.min())
+            if decrement < POLISH_DECREMENT and pd:
+                return done(True, f"converged in {step} steps: objective {f:.8g}, Newton "
+                            f"decrement {decrement:.2g}", step)
+            dz = np.zeros_like(z)
+            dz[k_free] = dz_f
+            with np.errstate(divide="ignore", invalid="ignore"):
+                room = np.where(dz > 0, (hi - z) / dz, np.where(dz < 0, (lo - z) / dz, np.inf))
+            a = min(1.0, float(np.min(room)) if room.size else 1.0)
+            slope = float(g @ dz)
+            new = None
+            while a > 1e-6:
+                res = evaluate(np.clip(z + a * dz, lo, hi), w_c)
+                if res is not None and res[1] <= f + 1e-4 * a * slope:
+                    new = res
+                    break
+                a *= 0.5
+            if new is None:
+                return done(decrement < POLISH_DECREMENT and pd,
+                            f"no descent along the Newton direction after {step} steps "
+                            f"(objective {f:.8g}, decrement {decrement:.2g}, smallest Hessian "
+                            f"eigenvalue {lam.min():.3g})", step)
+            if not quiet:
+                sys.stderr.write(f"  polish step {step + 1}: objective {f:.8g} -> {new[1]:.8g}, "
+                                 f"decrement {decrement:.2g}, step {a:.3g}, Hessian "
+                                 f"eigenvalues {lam.min():.3g}..{lam.max():.3g}\n")
+            cur = new
+        return done(False, f"not converged in {max_steps} steps (objective {cur[1]:.8g}, "
+                    f"decrement {rec.get('decrement', float('nan')):.2g})", max_steps)
+
+    def _restore(self, w, tol=1e-10, max_it=10):
+        """w with every variable but z re-solved from the constraints by Newton's method
+        (None if that fails or leaves the variables' bounds)."""
+        iy = np.flatnonzero(self.kinds != "z")
+        w = w.copy()
+        for _ in range(max_it):
+            c, Jc = self._jac_g()(w, [])
+            c = np.asarray(c).ravel()
+            if not np.all(np.isfinite(c)):
+                return None
+            if np.abs(c).max() < tol:
+                inside = np.all(w >= self.lbw - 1e-9) and np.all(w <= self.ubw + 1e-9)
+                return w if inside else None
+            try:
+                lu = spla.splu(_sparse(Jc)[:, iy].tocsc())
+            except RuntimeError:
+                return None
+            w[iy] -= lu.solve(c)
+        return None
 
     def _gauss_newton_hessian(self):
         """The Gauss-Newton Hessian of the Lagrangian, 2 lam_f J_r^T J_r: the curvature of the
@@ -543,19 +771,21 @@ def _sparse(M):
 
 
 # -- the fit ------------------------------------------------------------------------------------
-def fit_selection(ts, case=None, only=None, exclude=None, kinds=None):
+def fit_selection(ts, case=None, only=None, exclude=None, kinds=None, forward=None):
     """The trials and table values a fit with these options uses: (trials with data, in file
     order; DataPoints with the file's fit.sigma applied; quantities skipped as not yet
-    expressible at phase boundaries). kinds default to the file's fit.kinds, else sea_trial.
+    expressible at phase boundaries). kinds default to the file's fit.kinds, else sea_trial;
+    forward (trial ids fitted by forward simulation) to the file's fit.forward.
     UserError for an unknown kind or trial id, or when nothing is left to fit."""
     spec = ts.fit or {}
+    forward = set(spec.get("forward") or ()) if forward is None else set(forward)
     kinds = tuple(kinds or spec.get("kinds") or ("sea_trial",))
     for k in kinds:
         if k not in ("sea_trial", "simulation", "estimate"):
             raise UserError(f"--kinds: unknown kind {k!r} (sea_trial, simulation, estimate)")
     trials = [t for t in ts.trials if (case is None or t.case in (None, case))]
     ids = {t.id for t in ts.trials}
-    for name, sel in (("--only", only), ("--exclude", exclude)):
+    for name, sel in (("--only", only), ("--exclude", exclude), ("fit.forward", forward)):
         for tid in sel or ():
             if tid not in ids:
                 raise UserError(f"{name}: trial set {ts.name} has no trial {tid!r}; trials: "
@@ -564,7 +794,7 @@ def fit_selection(ts, case=None, only=None, exclude=None, kinds=None):
         trials = [t for t in trials if t.id in only]
     if exclude:
         trials = [t for t in trials if t.id not in exclude]
-    data, skipped = select_data(ts, trials, kinds)
+    data, skipped = select_data(ts, trials, kinds, forward)
     if not data:
         raise UserError(f"{ts.file}: no {'/'.join(kinds)} quantities to fit in the chosen trials")
     sigma_override = spec.get("sigma") or {}
@@ -576,7 +806,7 @@ def fit_selection(ts, case=None, only=None, exclude=None, kinds=None):
 
 
 def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=None, kinds=None,
-        start=None, quiet=True, convex_start=True, ship=None):
+        start=None, quiet=True, convex_start=True, ship=None, forward=None):
     """Fit free model parameters to a trial set (name, path or loaded TrialSet) by MAP
     multiple shooting.
 
@@ -584,7 +814,8 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
     prior term (0 switches it off); only / exclude: trial ids; case: the ship's case; kinds:
     record kinds to fit (default the file's fit.kinds, else sea_trial); start: starting values
     {name: value} (default the prior means); ship: a models.Ship to use instead of loading the
-    set's ship (synthetic studies). Returns a FitResult; raises UserError for bad input,
+    set's ship (synthetic studies); forward: trial ids fitted by forward simulation instead of
+    multiple shooting (default the file's fit.forward; see `_Forward`). Returns a FitResult; raises UserError for bad input,
     ManoeuvreError when a trial's events do not occur at the start, SolveError when IPOPT fails.
     """
     from models import load_ship
@@ -600,7 +831,8 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
         raise UserError(f"--free lists a parameter twice: {free}")
     if prior_weight < 0 or not math.isfinite(prior_weight):
         raise UserError("--prior-weight must be a non-negative number")
-    trials, data, skipped = fit_selection(ts, case, only, exclude, kinds)
+    trials, data, skipped = fit_selection(ts, case, only, exclude, kinds, forward)
+    forward = set(spec.get("forward") or ()) if forward is None else set(forward)
     ship = ship or load_ship(ts.ship, case=case)
     param_priors = {k: v for k, v in (spec.get("priors") or {}).items()
                     if not str(k).startswith("u0:")}
@@ -624,18 +856,32 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
     p0 = ship.params.with_values(**theta0).values
     shoots = []
     for t in trials:
+        if t.id in forward:
+            continue
         try:
             shoots.append(prepare_trial(ship, t, p0, run=runs.get(t.id)))
         except ManoeuvreError as exc:
             raise ManoeuvreError(f"trial {t.id}: its events do not occur with the starting "
                                  f"parameters: {exc}") from None
     approach = {k: v for k, v in approach.items() if k in {t.id for t in trials}}
-    nlp = _NLP(ship, shoots, free, priors, data, prior_weight, approach)
+    fwd = [t for t in trials if t.id in forward]
+    if fwd:
+        notes.append("fitted by forward simulation (single shooting, central differences): "
+                     + ", ".join(t.id for t in fwd))
+    nlp = _NLP(ship, shoots, free, priors, data, prior_weight, approach, fwd)
     w0 = nlp.initial_guess(z0)
     w, solver = nlp.solve(w0, quiet=quiet)
     if not solver["ipopt_success"]:
+        w, solver = nlp.polish(w, solver, quiet=quiet)
+        if solver["converged"]:
+            notes.append(f"IPOPT stopped with {solver['polish']['ipopt_status']} after "
+                         f"{solver['iterations']} iterations (objective "
+                         f"{solver['polish']['objective_before']:.8g}); a reduced-space "
+                         f"Newton polish {solver['polish']['reason']}")
+    if not solver["converged"]:
+        why = f"; polish: {solver['polish']['reason']}" if "polish" in solver else ""
         err = SolveError(f"IPOPT did not converge: {solver['status']} after "
-                         f"{solver['iterations']} iterations")
+                         f"{solver['iterations']} iterations{why}")
         err.solver = solver
         raise err
     return _result(ts, ship, case, nlp, w, solver, data, priors, start_info, notes)
@@ -728,12 +974,12 @@ def verify(ship, nlp, fitted, data, model):
     fitted_ship = ship.with_params(**fitted)
     worst, ok, rows = 0.0, True, []
     sims = {}
-    for ts in nlp.shoots:
+    for trial in [ts.trial for ts in nlp.shoots] + list(nlp.forward_trials):
         try:
-            sims[ts.trial.id] = simulate(fitted_ship, ts.trial.spec,
-                                         conditions=ts.trial.conditions).metrics
+            sims[trial.id] = simulate(fitted_ship, trial.spec,
+                                      conditions=trial.conditions).metrics
         except ManoeuvreError as exc:
-            sims[ts.trial.id] = exc
+            sims[trial.id] = exc
     for d, mval in zip(data, model):
         sim = sims[d.trial]
         if isinstance(sim, Exception) or d.quantity not in sim:

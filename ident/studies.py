@@ -83,7 +83,7 @@ def leave_one_out(trialset, free=None, prior_weight=1.0, case=None, kinds=None, 
                      verification_ok=bool(res.verification.get("ok")))
         if not res.success:
             entry["error"] = "refit converged but did not verify" if res.solver.get(
-                "ipopt_success") else f"IPOPT status {res.solver.get('status')}"
+                "converged") else f"solver status {res.solver.get('status')}"
             refits.append(entry)
             if progress:
                 progress(f"without {tid}: refit did not succeed ({entry['error']})")

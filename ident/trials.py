@@ -279,10 +279,11 @@ class _Validator:
         sigma: {quantity: value in its registry unit}, kinds: [kinds]}; names are checked
         against the ship by the fit itself (the loader does not build ships)."""
         raw = self.mapping(raw, "top level", "fit")
-        unknown = set(map(str, raw)) - {"free", "priors", "sigma", "kinds", "note"}
+        unknown = set(map(str, raw)) - {"free", "priors", "sigma", "kinds", "forward", "note"}
         if unknown:
-            self.fail("fit", None, f"unknown keys {sorted(unknown)} (free, priors, sigma, kinds, note)")
-        for key in ("free", "kinds"):
+            self.fail("fit", None, f"unknown keys {sorted(unknown)} (free, priors, sigma, kinds, "
+                      "forward, note)")
+        for key in ("free", "kinds", "forward"):
             val = raw.get(key)
             if val is not None and (not isinstance(val, list)
                                     or not all(isinstance(v, str) and v for v in val)):

@@ -93,3 +93,27 @@ def test_manoeuvre_that_cannot_complete_exits_2(capsys):
     assert code == 2
     assert "phase 'stopping'" in err and "time limit" in err
     assert out == ""
+
+
+def _subcommands(parser, prefix=()):
+    """Every command path of the parser, e.g. ("study", "loo")."""
+    import argparse
+
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield prefix + (name,)
+                yield from _subcommands(sub, prefix + (name,))
+
+
+def test_every_command_has_working_help(capsys):
+    # a bare % in a help text makes --help itself a traceback (found in `study --help`)
+    from ident.cli import build_parser
+
+    paths = list(_subcommands(build_parser()))
+    assert ("study", "particulars") in paths and ("fit",) in paths
+    for path in [()] + paths:
+        with pytest.raises(SystemExit) as exc:
+            main(list(path) + ["--help"])
+        assert exc.value.code == 0, path
+        assert "usage: shipident" in capsys.readouterr().out

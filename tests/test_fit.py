@@ -165,10 +165,11 @@ def test_failed_solve_exits_2_and_writes_no_success(twin_file, tmp_path, capsys,
     out.mkdir()
     (out / "fit.json").write_text(json.dumps({"solver": {"success": True}}))  # a stale success
     monkeypatch.setattr(F, "SOLVER_OPTIONS", {"ipopt.max_iter": 1})
+    monkeypatch.setattr(F, "POLISH_MAX_STEPS", 0)  # no polish either
     code = main(["fit", twin_file, "--free", "N_r,Y_v,N_v", "--kinds", "simulation",
                  "--prior-weight", "0", "--out", str(out)])
     err = capsys.readouterr().err
-    assert code == 2 and "IPOPT did not converge" in err
+    assert code == 2 and "IPOPT did not converge" in err and "polish: not converged" in err
     rec = json.loads((out / "fit.json").read_text())
     assert rec["success"] is False and rec["solver"]["success"] is False
 
@@ -248,3 +249,38 @@ def test_acceleration_is_fitted_with_its_final_speed_free(tmp_path):
     assert res.values()["R_0"] == pytest.approx(truth["R_0"], rel=5e-3)
     assert {r["quantity"] for r in res.residuals} == {"time_to_speed_s", "max_speed_m_s"}
     assert ship.params["R_0"].value == 0.022  # the built-in ship is untouched
+
+
+def test_polish_finishes_a_fit_ipopt_stopped_short(twin_file, monkeypatch):
+    """IPOPT stopped after 2 iterations; the reduced-space Newton polish must reach the
+    minimum the full IPOPT solve reaches, and say that it did."""
+    free = ["N_r", "Y_v", "N_v"]
+    ref = fit(twin_file, free=free, prior_weight=1.0, kinds=["simulation"])
+    monkeypatch.setattr(F, "SOLVER_OPTIONS", {"ipopt.max_iter": 2})
+    res = fit(twin_file, free=free, prior_weight=1.0, kinds=["simulation"])
+    assert res.success and res.solver["status"] == "Converged_By_Reduced_Newton_Polish"
+    assert res.solver["polish"]["ipopt_status"] == "Maximum_Iterations_Exceeded"
+    assert res.solver["polish"]["decrement"] < F.POLISH_DECREMENT
+    assert any("reduced-space Newton polish" in n for n in res.notes)
+    for n in free:
+        std = ref.parameters[n]["std"]
+        assert abs(res.values()[n] - ref.values()[n]) < 0.02 * std, n
+    assert res.chi2 == pytest.approx(ref.chi2, rel=1e-3, abs=1e-6)
+
+
+def test_forward_trial_fits_like_multiple_shooting(twin_file):
+    """A trial fitted by forward simulation (single shooting, central differences) gives the
+    multiple-shooting fit's values: the same MAP problem by another transcription."""
+    free = ["N_r", "Y_v"]
+    ms = fit(twin_file, free=free, kinds=["simulation"], only=["turn_35_1", "zigzag_20_20_4"])
+    ss = fit(twin_file, free=free, kinds=["simulation"], only=["turn_35_1", "zigzag_20_20_4"],
+             forward=["zigzag_20_20_4"])
+    assert ss.success and any("forward simulation" in n for n in ss.notes)
+    for n in free:
+        assert abs(ss.values()[n] - ms.values()[n]) < 0.01 * ms.parameters[n]["std"], n
+        assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
+
+
+def test_forward_trial_must_exist(twin_file):
+    with pytest.raises(F.UserError, match="fit.forward.*no trial 'nope'"):
+        fit(twin_file, free=["N_r"], kinds=["simulation"], forward=["nope"])

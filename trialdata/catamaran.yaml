@@ -261,7 +261,8 @@ fit:
     stop). Prior widths: the spread of the two sources pooled for the hull prior (Clarke per
     demihull against the Delft catamaran 372: N'_r -0.070 against -0.014, so 0.8 of the
     pooled value; N'_v -0.145 against -0.265, 0.35), 0.5 on the cross-flow coefficient and
-    0.6 on the slew rate (both assumptions), the default 30 % elsewhere, 0 +- 2 and 0 +- 20
+    0.6 on the slew rate (both assumptions), 0.5 on the jets' flow per rpm (it balances an
+    assumed resistance at an assumed speed), the default 30 % elsewhere, 0 +- 2 and 0 +- 20
     on the Froude-number coefficients (a twentieth of their range). Status 2026-12-17: this
     full fit does not converge (IPOPT stops at 300 iterations, objective about 92); the
     zig-zags alone fit with N_r, N_r_fn1, N_r_fn2 and jet_slew_rate to chi2 13.4 on 8.0
@@ -274,4 +275,5 @@ fit:
     N_v: {rel: 0.35}
     C_cf: {rel: 0.5}
     jet_slew_rate: {rel: 0.6}
+    jet_flow_coef: {rel: 0.5}
     "u0:zigzag30_rpm1940": {mean: "22 kn", std: "4 kn"}

@@ -145,3 +145,18 @@ readings:
   - "'Stopping Time' = time until the ship is stopped; 'Zero Pitch at' = time until the CPP passes zero pitch (registry zero_pitch_time_s)."
   - "The sea-trial crash stop (955 m, zero pitch 25 s) is read as done WITH the crash-stop program (csp on): Ship 1's plant has the program and the text groups the measured Fig. 16 with the CSP figures."
   - "Crash-stop approach 22.5 kn is written in the figure captions ('from full ahead (22.5 kn)') and kept as written."
+fit:
+  note: >-
+    Issue 6 set-up: the sea-trial values of Tables 4 and 5 (tactical diameter, advance, crash-stop
+    track reach, time to zero pitch: 4 values) with 2 free parameters, so 2 degrees of freedom
+    before the priors. N_r, the yaw damping of the Kijima estimate, carries the turn; the
+    thrust deduction astern, which seed 001's conclusions name as unknown in a crash stop
+    (assumed 0 in the prior), carries the stop. The crash stop is fitted by forward simulation
+    (`forward`): the crash-stop program's latch, the governor's idle floor and the blade-rate
+    limit switch within shooting intervals, and the multiple-shooting NLP of this trial
+    oscillated for 300 iterations (objective 4.8-6.4). Prior on t_P_astern 0 +- 0.15 (assumed:
+    the ahead thrust deduction t_P = 0.16 as the scale).
+  free: [N_r, t_P_astern]
+  forward: [crashstop_csp_on]
+  priors:
+    t_P_astern: {mean: 0.0, std: 0.15}

@@ -150,3 +150,14 @@ readings:
   - "Table 6's single 'Zero Pitch at 40 s' belongs to the simulated column; the measured zero-pitch time is not given."
   - "Both Table 6 columns are without a crash-stop program (Ship 2 has none); the 742 m with a program is a separate what-if simulation (csp on)."
   - "Crash-stop approach 20.3 kn is written in the figure captions ('from full ahead (20.3 kn)') and kept as written."
+fit:
+  note: >-
+    Issue 6 set-up, as for Ship 1: the sea-trial values of Tables 4 and 6 (tactical diameter,
+    advance, crash-stop track reach and stopping time: 4 values) with 2 free parameters (2
+    degrees of freedom before the priors): N_r for the turn, the thrust deduction astern for
+    the stop (prior 0 +- 0.15, assumed as for Ship 1). The crash stop is fitted by forward
+    simulation (`forward`; the plant's switching logic, see trialdata/roro1.yaml).
+  free: [N_r, t_P_astern]
+  forward: [crashstop]
+  priors:
+    t_P_astern: {mean: 0.0, std: 0.15}
