@@ -141,15 +141,17 @@ def versions():
 
 
 # -- problem set-up ----------------------------------------------------------------------------
-def select_data(ts, trials, kinds, forward=()):
+def select_data(ts, trials, kinds, forward=(), soft=()):
     """The table values to fit, as DataPoints, for quantities of the given kinds, and the
     list of (trial, quantity) left out because the transcription cannot express them at phase
     boundaries yet (reported in the result's notes, never silently). A trial in `forward` is
-    fitted by forward simulation, so any quantity the simulator reports can be fitted."""
+    fitted by forward simulation, so any quantity the simulator reports can be fitted; a
+    (trial, quantity) in `soft` is fitted whatever its kind (a soft target: the record's own,
+    wide sigma)."""
     data, skipped = [], []
     for t in trials:
         for q in t.measured:
-            if q.kind not in kinds:
+            if q.kind not in kinds and (t.id, q.quantity) not in soft:
                 continue
             if t.id not in forward and q.quantity not in FITTABLE.get(t.spec.kind, ()):
                 skipped.append(f"{t.id}:{q.quantity}")
@@ -779,13 +781,15 @@ def fit_selection(ts, case=None, only=None, exclude=None, kinds=None, forward=No
     UserError for an unknown kind or trial id, or when nothing is left to fit."""
     spec = ts.fit or {}
     forward = set(spec.get("forward") or ()) if forward is None else set(forward)
+    soft = {tuple(str(k).split(":", 1)) for k in spec.get("soft") or ()}
     kinds = tuple(kinds or spec.get("kinds") or ("sea_trial",))
     for k in kinds:
         if k not in ("sea_trial", "simulation", "estimate"):
             raise UserError(f"--kinds: unknown kind {k!r} (sea_trial, simulation, estimate)")
     trials = [t for t in ts.trials if (case is None or t.case in (None, case))]
     ids = {t.id for t in ts.trials}
-    for name, sel in (("--only", only), ("--exclude", exclude), ("fit.forward", forward)):
+    for name, sel in (("--only", only), ("--exclude", exclude), ("fit.forward", forward),
+                      ("fit.soft", [tid for tid, _ in soft])):
         for tid in sel or ():
             if tid not in ids:
                 raise UserError(f"{name}: trial set {ts.name} has no trial {tid!r}; trials: "
@@ -794,7 +798,7 @@ def fit_selection(ts, case=None, only=None, exclude=None, kinds=None, forward=No
         trials = [t for t in trials if t.id in only]
     if exclude:
         trials = [t for t in trials if t.id not in exclude]
-    data, skipped = select_data(ts, trials, kinds, forward)
+    data, skipped = select_data(ts, trials, kinds, forward, soft)
     if not data:
         raise UserError(f"{ts.file}: no {'/'.join(kinds)} quantities to fit in the chosen trials")
     sigma_override = spec.get("sigma") or {}

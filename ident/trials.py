@@ -279,15 +279,20 @@ class _Validator:
         sigma: {quantity: value in its registry unit}, kinds: [kinds]}; names are checked
         against the ship by the fit itself (the loader does not build ships)."""
         raw = self.mapping(raw, "top level", "fit")
-        unknown = set(map(str, raw)) - {"free", "priors", "sigma", "kinds", "forward", "note"}
+        unknown = set(map(str, raw)) - {"free", "priors", "sigma", "kinds", "forward", "soft",
+                                         "note"}
         if unknown:
             self.fail("fit", None, f"unknown keys {sorted(unknown)} (free, priors, sigma, kinds, "
-                      "forward, note)")
-        for key in ("free", "kinds", "forward"):
+                      "forward, soft, note)")
+        for key in ("free", "kinds", "forward", "soft"):
             val = raw.get(key)
             if val is not None and (not isinstance(val, list)
                                     or not all(isinstance(v, str) and v for v in val)):
                 self.fail("fit", key, "must be a list of names")
+        for item in raw.get("soft") or []:
+            tid, _, qty = item.partition(":")
+            if not tid or qty not in METRICS:
+                self.fail("fit", "soft", f"{item!r} is not TRIAL:QUANTITY with a registry quantity")
         for kind in raw.get("kinds") or []:
             if kind not in KINDS:
                 self.fail("fit", "kinds", f"unknown kind {kind!r} ({', '.join(KINDS)})")

@@ -301,3 +301,34 @@ SHIPPED_PATHS = [(name, p) for name, d in SHIPPED.items() for p in _paths(d) if 
 def test_mutated_shipped_files_raise_only_trialdata_error(where, value):
     name, path = where
     _parse_mutated(SHIPPED[name], path, value, f"{name}.yaml")
+
+
+@pytest.mark.parametrize("fit, fragments", [
+    ({"soft": ["tc"]}, ("fit", "soft", "'tc' is not TRIAL:QUANTITY")),
+    ({"soft": ["tc:furlongs"]}, ("fit", "soft", "registry quantity")),
+    ({"forward": "tc"}, ("fit", "forward", "list of names")),
+])
+def test_bad_fit_soft_or_forward(tmp_path, fit, fragments):
+    doc = copy.deepcopy(GOOD)
+    doc["fit"] = fit
+    expect_error(doc, tmp_path, *fragments)
+
+
+def test_fit_soft_and_forward_select_their_trials(tmp_path):
+    """A soft target joins a sea-trial fit with its record's own sigma; an unknown trial named
+    in fit.soft or fit.forward is one UserError naming the key."""
+    from ident.fit import fit_selection
+
+    doc = copy.deepcopy(GOOD)
+    doc["trials"][1]["measured"].append(
+        {"quantity": "advance_m", "value": 3.0, "unit": "L", "kind": "simulation",
+         "source": "a simulation", "sigma_pct": 30})
+    doc["fit"] = {"soft": ["tc:advance_m"]}
+    trials, data, _ = fit_selection(load(doc, tmp_path))
+    soft = [d for d in data if d.kind == "simulation"]
+    assert [(d.trial, d.quantity) for d in soft] == [("tc", "advance_m")]
+    assert soft[0].sigma == pytest.approx(0.3 * 300.0)  # 3 L of the 100 m ship, 30 %
+    for key in ("soft", "forward"):
+        doc["fit"] = {key: ["nope:advance_m" if key == "soft" else "nope"]}
+        with pytest.raises(UserError, match=f"fit.{key}: .*no trial 'nope'"):
+            fit_selection(load(doc, tmp_path))

@@ -155,8 +155,8 @@ trials:
       - {quantity: turning_diameter_m, value: 2.5, unit: L, kind: sea_trial,
          source: "seed 000 Table 3", sigma_pct: 5, note: "assumed measurement uncertainty"}
       - {quantity: speed_loss_pct, value: 40, unit: "%", kind: simulation,
-         source: "seed 000 Sec. 5.3 item 4 (Fig. 8)",
-         note: "'reaches up to 40 % of the approaching speed'; read as the loss in the settled turn, where the speed is lowest"}
+         source: "seed 000 Sec. 5.3 item 4 (Fig. 8)", sigma_pct: 25,
+         note: "'reaches up to 40 % of the approaching speed'; read as the loss in the settled turn, where the speed is lowest; sigma 25 % assumed wide: a soft target of the fit"}
       - {quantity: lateral_speed_pct, value: 25, unit: "%", kind: simulation,
          source: "seed 000 Sec. 5.3 item 4 (Fig. 8)",
          note: "'lateral speed increase amounts to 25 % of the speed'; read as of the approach speed (registry definition)"}
@@ -199,7 +199,8 @@ trials:
       time to 95 % of the final speed; engines at 1940/1940 RPM assumed ('full speed').
     measured:
       - {quantity: time_to_speed_s, value: 50, unit: s, kind: simulation,
-         source: "seed 000 Sec. 5.3 item 5 (Fig. 11)"}
+         source: "seed 000 Sec. 5.3 item 5 (Fig. 11)", sigma_pct: 30,
+         note: "assumed wide sigma: a soft target of the fit ('about 50 seconds', the paper's own simulation)"}
   - id: turn30_current
     manoeuvre: "turn:30"
     conditions: {rpm: "1940/1940", current: "1.5@60"}
@@ -263,12 +264,23 @@ fit:
     pooled value; N'_v -0.145 against -0.265, 0.35), 0.5 on the cross-flow coefficient and
     0.6 on the slew rate (both assumptions), 0.5 on the jets' flow per rpm (it balances an
     assumed resistance at an assumed speed), the default 30 % elsewhere, 0 +- 2 and 0 +- 20
-    on the Froude-number coefficients (a twentieth of their range). Status 2026-12-17: this
-    full fit does not converge (IPOPT stops at 300 iterations, objective about 92); the
-    zig-zags alone fit with N_r, N_r_fn1, N_r_fn2 and jet_slew_rate to chi2 13.4 on 8.0
-    effective dof (largest |z| 2.7; 14.8 on 8.1 before the 8-sub-step transcription), the turns and the stop alone with N_r, N_v, C_cf,
-    jet_flow_coef, jet_eta_rev to chi2 4.7 on 0.7; zig-zags with the differential-thrust
-    turn give chi2 36.6 on 8.5.
+    on the Froude-number coefficients (a twentieth of their range). Status 2026-12-17 (session 3):
+    the full fit converges (IPOPT's Gauss-Newton iterations crawl to its 300-iteration limit
+    at objective 66.17, then the reduced-space Newton polish converges in 3 steps to 66.09;
+    about 3.5 min): chi2 37.8 on 8.75 effective dof, 4.3 per dof against the target of 2
+    (MISSED), largest |z| 2.76 (no residual beyond 3 sigma). The misfit is the 1940 rpm
+    zig-zag: 13, 5, 5, 7, 6 deg measured, 9.4 then 10.2-10.6 fitted; a quadratic in the
+    Froude number cannot make the first overshoot the largest and the later ones, at lower
+    speed, less than half of it while the 1000 rpm zig-zag's rise from 11 to 17-18 deg
+    (fitted 8.7, 19.1, 16.0, 17.5, 16.7). jet_eta_rev ends on its bound 1 (the stop is still
+    3.6 s slow: 17.6 s against 14). The paper's simulated speed loss (40 %) and acceleration
+    time (50 s) are ready as soft targets (sigma_pct 25 and 30 on their records; the fit's
+    `soft` key), but with either of them added IPOPT does not find a feasible point from the
+    convex start (restoration phase to the iteration limit; with the acceleration fitted by
+    forward simulation too), so they are not in this default fit. Before: the zig-zags alone
+    with N_r, N_r_fn1, N_r_fn2 and jet_slew_rate fit to chi2 13.4 on 8.0 effective dof.
+    The jets' flow per rpm had a prior std of 0.01 m3/s/rpm, six times its value (a floor
+    meant for non-dimensional coefficients), which is now 50 % of it.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, C_cf, jet_slew_rate, jet_flow_coef, jet_eta_rev]
   priors:
     N_r: {rel: 0.8}

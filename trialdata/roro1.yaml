@@ -156,6 +156,14 @@ fit:
     limit switch within shooting intervals, and the multiple-shooting NLP of this trial
     oscillated for 300 iterations (objective 4.8-6.4). Prior on t_P_astern 0 +- 0.15 (assumed:
     the ahead thrust deduction t_P = 0.16 as the scale).
+    Result 2026-12-17: converges in 10 iterations (about 1 min), verified; chi2 4.1 on 2.8
+    effective dof; N_r -0.0219 +- 0.0046 (prior -0.0342), t_P_astern 0.10 +- 0.12. Tactical
+    diameter 585 m (+8.2 % of 541), advance 556 m (-4.0 % of 579), track reach 875 m (-8.3 %
+    of 955), zero pitch 24.3 s (-2.9 % of 25): the 5 % target is MISSED for the diameter
+    and the reach. One yaw derivative cannot shorten the diameter without shortening the
+    advance too (both fall together with N_r), and the reach's 10 % sigma lets the prior
+    hold the thrust deduction near 0.1. The fitted model's crash stop without the program:
+    916 m, with it 875 m, 4.4 % shorter (seed 1022 / 977 m, 4.4 %).
   free: [N_r, t_P_astern]
   forward: [crashstop_csp_on]
   priors:

@@ -157,6 +157,14 @@ fit:
     degrees of freedom before the priors): N_r for the turn, the thrust deduction astern for
     the stop (prior 0 +- 0.15, assumed as for Ship 1). The crash stop is fitted by forward
     simulation (`forward`; the plant's switching logic, see trialdata/roro1.yaml).
+    Result 2026-12-17: converges in 19 iterations (about 5 min: each forward crash stop is
+    about 1 s), verified; chi2 4.5 on 2.45 effective dof; N_r -0.0013 +- 0.0043 (prior
+    -0.0299 +- 0.0100: 2.8 sigma, almost no linear yaw damping, which says the prior turn is
+    too wide for another reason than N_r), t_P_astern 0.35 +- 0.08. Tactical diameter 551 m
+    (+2.6 % of 537), advance 475 m (+6.9 % of 444), track reach 850 m (-4.1 % of 887),
+    stopping time 161 s (-14.5 % of 188): the 5 % target is MISSED for the advance and the
+    time. Fitted model with a crash-stop program: 837 m, 1.5 % shorter (seed 775 / 742 m,
+    4.3 %). Pitch in the turn: outer 77.6 +- 1.7 %, inner 77.3 +- 1.3 % (seed 73 / 82 %).
   free: [N_r, t_P_astern]
   forward: [crashstop]
   priors:
