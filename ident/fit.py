@@ -686,24 +686,37 @@ class _NLP:
         return done(False, f"not converged in {max_steps} steps (objective {cur[1]:.8g}, "
                     f"decrement {rec.get('decrement', float('nan')):.2g})", max_steps)
 
-    def _restore(self, w, tol=1e-10, max_it=10):
-        """w with every variable but z re-solved from the constraints by Newton's method
-        (None if that fails or leaves the variables' bounds)."""
+    def _restore(self, w, tol=1e-10, max_it=20):
+        """w with every variable but z re-solved from the constraints by a damped Newton
+        method (None if that fails). The bounds of the phase durations and approach speeds are
+        the transcription's safeguards, not physics: only positive durations are required."""
         iy = np.flatnonzero(self.kinds != "z")
         w = w.copy()
+        c, Jc = self._jac_g()(w, [])
+        c = np.asarray(c).ravel()
         for _ in range(max_it):
-            c, Jc = self._jac_g()(w, [])
-            c = np.asarray(c).ravel()
             if not np.all(np.isfinite(c)):
                 return None
-            if np.abs(c).max() < tol:
-                inside = np.all(w >= self.lbw - 1e-9) and np.all(w <= self.ubw + 1e-9)
-                return w if inside else None
+            norm = np.abs(c).max() if c.size else 0.0
+            if norm < tol:
+                return w if np.all(w[self.kinds == "tau"] > 0) else None
             try:
                 lu = spla.splu(_sparse(Jc)[:, iy].tocsc())
             except RuntimeError:
                 return None
-            w[iy] -= lu.solve(c)
+            dy = lu.solve(c)
+            a = 1.0
+            while a > 1e-3:
+                w2 = w.copy()
+                w2[iy] -= a * dy
+                c2, Jc2 = self._jac_g()(w2, [])
+                c2 = np.asarray(c2).ravel()
+                if np.all(np.isfinite(c2)) and np.abs(c2).max() < norm:
+                    break
+                a *= 0.5
+            else:
+                return None
+            w, c, Jc = w2, c2, Jc2
         return None
 
     def _gauss_newton_hessian(self):

@@ -22,6 +22,10 @@ import numpy as np
 
 from .errors import ShipidentError, UserError
 
+#: the usual acceptance of a least-squares fit (with no residual beyond 3 sigma): the data
+#: reproduced within their sigmas; issue 6 asks it of the catamaran
+CHI2_PER_DOF_MAX = 2.0
+
 
 def _plt():
     import matplotlib
@@ -93,6 +97,19 @@ def write_report(rec, out_dir):
     und = rec.get("identifiability", {}).get("unidentifiable", [])
     dof = rec.get("dof_effective")
     chi2 = rec.get("chi2")
+    if success and chi2 is not None and dof:
+        # the usual acceptance of a least-squares fit: the data reproduced within their sigmas
+        n_out = sum(1 for r in rec.get("residuals", []) if r.get("z") is not None
+                    and abs(r["z"]) > 3)
+        good = chi2 / dof <= CHI2_PER_DOF_MAX and n_out == 0
+        verdict += (f"<p class='{'ok' if good else 'bad'}'>"
+                    + _esc(f"Goodness of fit: chi-square per effective dof {chi2 / dof:.3g} "
+                           f"(acceptance at most {CHI2_PER_DOF_MAX:g}: "
+                           f"{'met' if chi2 / dof <= CHI2_PER_DOF_MAX else 'MISSED'}), "
+                           f"{n_out} residual(s) beyond 3 sigma"
+                           + ("" if good else "; the model does not reproduce the data "
+                              "within their sigmas, so its predictions carry a model error "
+                              "the bands below do not contain")) + ".</p>")
     summary = [
         ("trial set", _esc(rec.get("trialset"))), ("ship", _esc(rec.get("ship"))),
         ("case", _esc(rec.get("case"))), ("free parameters", _esc(", ".join(free))),
@@ -100,8 +117,10 @@ def write_report(rec, out_dir):
         ("chi-square", _num(chi2)), ("effective degrees of freedom", _num(dof)),
         ("chi-square per effective dof", _num(chi2 / dof) if chi2 is not None and dof else "n/a"),
         ("prior weight", _num(rec.get("prior_weight"))),
-        ("IPOPT", _esc(f"{solver.get('status')}, {solver.get('iterations')} iterations, "
-                       f"{solver.get('wall_s', float('nan')):.2f} s")),
+        ("solver", _esc(f"{solver.get('status')}, {solver.get('iterations')} IPOPT iterations"
+                        + (f" and {solver['polish'].get('steps')} polish steps"
+                           if isinstance(solver.get("polish"), dict) else "")
+                        + f", {solver.get('wall_s', float('nan')):.2f} s")),
         ("verification", _esc(f"max relative difference NLP vs simulator "
                               f"{verification.get('max_rel_diff', float('nan')):.3g}; tolerance "
                               f"{verification.get('tolerance')}; ok = {verification.get('ok')}")),
@@ -117,10 +136,12 @@ def write_report(rec, out_dir):
         rows.append({"trial": _esc(r["trial"]),
                      "quantity": _esc(r["quantity"] + (f"[{r['index']}]" if r.get("index") else "")),
                      "measured": _num(r["measured"]), "fitted": _num(r["fitted"]),
-                     "sigma": _num(r["sigma"], 3), "residual / sigma": _num(z, 3)})
+                     "sigma": _num(r["sigma"], 3), "residual / sigma": _num(z, 3),
+                     "fitted - measured": (f"{100 * (r['fitted'] - r['measured']) / r['measured']:+.1f} %"
+                                           if r.get("measured") else "")})
         classes.append("bad" if z is not None and abs(z) > 3 else "")
-    text = _table(rows, ["trial", "quantity", "measured", "fitted", "sigma", "residual / sigma"],
-                  classes)
+    text = _table(rows, ["trial", "quantity", "measured", "fitted", "sigma", "residual / sigma",
+                         "fitted - measured"], classes)
     beyond = [r for r in res if r.get("z") is not None and abs(r["z"]) > 3]
     text += (f"<p class='bad'>{len(beyond)} residual(s) beyond 3 sigma.</p>" if beyond else
              "<p>No residual beyond 3 sigma.</p>")

@@ -65,3 +65,20 @@ def test_report_renders_in_headless_chromium(fit_dir, tmp_path):
     total = re.search(r'data-images-total="(\d+)"', out.stdout)
     assert loaded and total, out.stdout[:500]
     assert int(total.group(1)) >= 4 and loaded.group(1) == total.group(1)
+
+
+def test_report_judges_the_goodness_of_fit(fit_dir, tmp_path):
+    """The verdict states chi-square per dof against the acceptance of 2 and says MISSED
+    when the data are not reproduced within their sigmas."""
+    import json
+
+    from ident.report import write_report
+
+    rec = json.loads((fit_dir / "fit.json").read_text())
+    from pathlib import Path
+
+    page = Path(write_report(rec, str(tmp_path / "good"))).read_text()
+    assert "acceptance at most 2: met" in page
+    rec["chi2"] = 5.0 * rec["dof_effective"]  # as if the residuals were larger
+    page = Path(write_report(rec, str(tmp_path / "bad"))).read_text()
+    assert "acceptance at most 2: MISSED" in page and "model error" in page
