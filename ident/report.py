@@ -305,8 +305,9 @@ def _loo_section(loo):
                           "z"], classes)
     rows = [{"left out": _esc(r["left_out"]), "success": _esc(r.get("success")),
              "chi2": _num(r.get("chi2")), "effective dof": _num(r.get("dof_effective")),
+             "start": _esc(r.get("start", "")),
              "note": _esc(r.get("error", ""))} for r in loo["refits"]]
-    text += _table(rows, ["left out", "success", "chi2", "effective dof", "note"])
+    text += _table(rows, ["left out", "success", "chi2", "effective dof", "start", "note"])
     return text
 
 
@@ -318,8 +319,9 @@ def _particulars_section(par):
             f"matters more than the data's uncertainty.</p>")
     rows = [{"particular": _esc(r["particular"] or "nominal"), "factor": _num(r["factor"], 3),
              "success": _esc(r.get("success")), "chi2": _num(r.get("chi2")),
+             "start": _esc(r.get("start", "")),
              "note": _esc(r.get("error", ""))} for r in par["runs"]]
-    text += _table(rows, ["particular", "factor", "success", "chi2", "note"],
+    text += _table(rows, ["particular", "factor", "success", "chi2", "start", "note"],
                    ["" if r.get("success") else "bad" for r in par["runs"]])
 
     def pct(x):

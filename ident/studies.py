@@ -37,6 +37,29 @@ def _fit(trialset, options, **extra):
     return fit(trialset, **{**options, **extra})
 
 
+def _refit(trialset, options, nominal, **extra):
+    """A study's refit: (result, start) from the prior start, as `shipident fit` does, and
+    where that does not succeed, again from the nominal fit's values (`nominal()`: a dict, or
+    None when there is no successful nominal fit). A refit is a perturbation of the nominal
+    problem (one trial fewer, a particular 10 % off), and its minimum is sought from the
+    nominal minimum as well: the catamaran's nine-parameter NLP from the prior start found
+    no feasible point in 5 of 8 such refits. The second attempt's error propagates."""
+    why = None
+    try:
+        res = _fit(trialset, options, **extra)
+        if res.success:
+            return res, "prior"
+        why = "not successful"
+    except ShipidentError as exc:
+        why = str(exc)
+    start = nominal()
+    if start is None:
+        raise UserError(f"refit from the prior start failed ({why}) and there is no "
+                        "successful nominal fit to start from")
+    res = _fit(trialset, options, start=start, **extra)
+    return res, f"nominal fit (from the prior start: {why})"
+
+
 def fitted_trials(trialset, case=None, kinds=None, only=None, exclude=None):
     """Ids of the trials a fit with these options uses (those with fittable data), in file
     order."""
@@ -66,11 +89,23 @@ def leave_one_out(trialset, free=None, prior_weight=1.0, case=None, kinds=None, 
                         f"the chosen options fit {len(ids)}")
     options = {"free": free, "prior_weight": prior_weight, "case": case, "kinds": kinds,
                "only": only}
+    nominal_values = {}
+
+    def nominal():  # the fit of all trials, made only if a refit needs its values
+        if "v" not in nominal_values:
+            try:
+                res = _fit(trialset, options, exclude=exclude)
+                nominal_values["v"] = res.values() if res.success else None
+            except ShipidentError:
+                nominal_values["v"] = None
+        return nominal_values["v"]
+
     refits, rows = [], []
     for tid in ids:
         entry = {"left_out": tid}
         try:
-            res = _fit(trialset, options, exclude=list(exclude or ()) + [tid])
+            res, entry["start"] = _refit(trialset, options, nominal,
+                                         exclude=list(exclude or ()) + [tid])
         except ShipidentError as exc:
             entry.update(success=False, error=str(exc))
             refits.append(entry)
@@ -176,6 +211,10 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
     var_dir = os.path.join(out_dir, "variants") if out_dir else tempfile.mkdtemp(prefix="shipident-")
     os.makedirs(var_dir, exist_ok=True)
 
+    def nominal():
+        d = runs[0] if runs and runs[0].get("success") else None
+        return {n: v["value"] for n, v in d["parameters"].items()} if d else None
+
     def run(particular, factor, path=None):
         entry = {"particular": particular, "factor": factor}
         if particular is not None:
@@ -183,10 +222,11 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
         try:
             if path is None:
                 res = _fit(trialset, options)
+                entry["start"] = "prior"
             else:
                 with substituted(ts.name, path):
                     ship = build_ship(ts.ship, case)
-                    res = _fit(path, options, ship=ship)
+                    res, entry["start"] = _refit(path, options, nominal, ship=ship)
         except ShipidentError as exc:
             entry.update(success=False, error=str(exc))
             if progress:
@@ -200,7 +240,8 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
                      f"{'ok' if res.success else 'NOT successful'}, chi2 {res.chi2:.3g}")
         return entry
 
-    runs = [run(None, 1.0)]
+    runs = []
+    runs.append(run(None, 1.0))
     for key in vary:
         for sign in (-1, 1):
             factor = 1.0 + sign * step_pct / 100.0

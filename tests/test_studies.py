@@ -132,3 +132,29 @@ def test_particulars_study_rejects_an_unknown_particular(herso_dir, tmp_path, ca
     err = capsys.readouterr().err
     assert "particulars.Lpp_x" in err and "herso1.yaml" in err
     assert not (tmp_path / "y" / "particulars.json").exists()
+
+
+def test_a_refit_that_fails_from_the_prior_starts_from_the_nominal_fit(loo_dir, monkeypatch):
+    """A study's refit that fails from the prior start is repeated from the nominal fit's
+    values, and the record says which start it used."""
+    import ident.studies as S
+    from ident.errors import SolveError
+
+    path, _ = loo_dir
+    real = S._fit
+    calls = []
+
+    def flaky(trialset, options, **extra):
+        calls.append(extra)
+        if "start" not in extra and extra.get("exclude"):  # every refit from the prior fails
+            raise SolveError("IPOPT did not converge (simulated)")
+        return real(trialset, options, **extra)
+
+    monkeypatch.setattr(S, "_fit", flaky)
+    study = S.leave_one_out(path, free=["N_r", "Y_v"], kinds=["simulation"])
+    assert study["summary"]["failed_refits"] == []
+    for r in study["refits"]:
+        assert r["success"] and r["start"].startswith("nominal fit (from the prior start: IPOPT")
+    nominal = [c for c in calls if not c.get("exclude")]
+    assert len(nominal) == 1  # the nominal fit is made once, when first needed
+    assert all(set(c["start"]) == {"N_r", "Y_v"} for c in calls if "start" in c)
