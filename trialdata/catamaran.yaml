@@ -281,6 +281,18 @@ fit:
     with N_r, N_r_fn1, N_r_fn2 and jet_slew_rate fit to chi2 13.4 on 8.0 effective dof.
     The jets' flow per rpm had a prior std of 0.01 m3/s/rpm, six times its value (a floor
     meant for non-dimensional coefficients), which is now 50 % of it.
+    Leave-one-out (`shipident study loo catamaran`, about 40 min on a loaded 2-core
+    machine): 3 of 5 refits succeed (one only from the nominal fit's values); without the
+    1940 rpm zig-zag its overshoots are predicted at 19.8-20.0 deg (z -1.3 to -3.5), without
+    the 30 deg turn its diameter at 165 m (90 measured, z -4.2), without the
+    differential-thrust turn 1145 m (288, z -3.1): 6 of 7 left-out values beyond 3 sigma,
+    so each trial type carries parameters the others do not determine. Without the 1000 rpm
+    zig-zag or the stop no refit converges (IPOPT ends infeasible). Particulars +-10 %
+    (`shipident study particulars catamaran --vary Lpp_m,displacement_t`): length -10 % does
+    not converge (the polish stops with decrement 2.5); length +10 % moves every value by at
+    most 10 % (N_v), at most 0.73 nominal std (C_cf); displacement -/+10 %: N_r_fn1 -23 /
+    +29 % (0.35 std), C_cf -6.7 / +5.9 % (1.0 std), jet_flow_coef -6.0 / +5.9 % (0.83 std),
+    chi2 33.6 / 43.3 against 37.8.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, C_cf, jet_slew_rate, jet_flow_coef, jet_eta_rev]
   priors:
     N_r: {rel: 0.8}
