@@ -427,9 +427,16 @@ class Plant(Component):
             x[idx[f"int_{k}"]] = r0
             x[idx[f"pcharge_{k}"]] = r0 * abs(n0) / n_r
 
+        last = {}
+
         def rows(j):
-            f, J = G(x, uvec, pv, e_env)
-            return np.asarray(f).ravel()[j:j + _NS], np.asarray(J)[j:j + _NS, j:j + _NS]
+            # the Newton loop below asks for the residual and then the Jacobian at the same
+            # point: evaluate G once per point (x is the only input that changes here)
+            key = x.tobytes()
+            if last.get("key") != key:
+                f, J = G(x, uvec, pv, e_env)
+                last.update(key=key, f=np.asarray(f).ravel(), J=np.asarray(J))
+            return last["f"][j:j + _NS], last["J"][j:j + _NS, j:j + _NS]
 
         Kp, w_db = par["Kp_gov"], par["dead_band"]
         newton_rows = [0, 2, 3, 4]  # shaft, pitch, charge pressure, latch
