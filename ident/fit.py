@@ -141,6 +141,20 @@ def versions():
 
 
 # -- problem set-up ----------------------------------------------------------------------------
+def _table_value(metrics, quantity, index):
+    """A simulator's value of one table entry: metrics[quantity], its index-th element (1-based)
+    for a list quantity; None where the run does not give it."""
+    v = metrics.get(quantity)
+    if isinstance(v, list):
+        return v[index - 1] if index and index <= len(v) else None
+    return v
+
+
+def _forward_ids(spec, forward):
+    """The trial ids fitted by forward simulation: `forward`, or the file's fit.forward."""
+    return set(spec.get("forward") or ()) if forward is None else set(forward)
+
+
 def select_data(ts, trials, kinds, forward=(), soft=()):
     """The table values to fit, as DataPoints, for quantities of the given kinds, and the
     list of (trial, quantity) left out because the transcription cannot express them at phase
@@ -275,7 +289,7 @@ class _Forward(ca.Callback):
         ca.Callback.__init__(self)
         self.ship, self.trial, self.free, self.rows = ship, trial, list(free), list(rows)
         self.mean, self.std = np.asarray(mean), np.asarray(std)
-        self.cache, self.runs = {}, 0
+        self.cache = {}
         self.construct(name, {"enable_fd": True, "fd_method": "central",
                               "fd_options": {"h": FORWARD_FD_STEP, "h_iter": False}})
 
@@ -301,11 +315,8 @@ class _Forward(ca.Callback):
             theta = self.mean + self.std * np.asarray(key)
             s = self.ship.with_params(**dict(zip(self.free, theta)))
             metrics = simulate(s, self.trial.spec, conditions=self.trial.conditions).metrics
-            self.runs += 1
             for k, (q, index) in enumerate(self.rows):
-                v = metrics.get(q)
-                if isinstance(v, list):
-                    v = v[index - 1] if index and index <= len(v) else None
+                v = _table_value(metrics, q, index)
                 if v is not None:
                     out[k] = v
         except (ManoeuvreError, UserError):
@@ -443,7 +454,7 @@ class _NLP:
             for q, k in rows.items():
                 layout[tid, q] = [start + i for i in k] if isinstance(k, list) else start + k
             self.trial_vars[tid] = (tau, Xs, u0_var, n_var, uf_var)
-        self.forwards = []
+        self.forwards = []  # the callbacks must outlive the graph that calls them
         for t in self.forward_trials:
             pts = [d for d in data if d.trial == t.id]
             rows = list(dict.fromkeys((d.quantity, d.index) for d in pts))
@@ -604,10 +615,11 @@ class _NLP:
         def evaluate(z, w_from):
             w2 = w_from.copy()
             w2[iz] = z
-            w2 = self._restore(w2)
-            if w2 is None:
+            restored = self._restore(w2)
+            if restored is None:
                 return None
-            r, J, _ = self.reduced_jacobian(w2)
+            w2, cg = restored
+            r, J, _ = self.reduced_jacobian(w2, cg=cg)
             if not (np.all(np.isfinite(r)) and np.all(np.isfinite(J))):
                 return None
             return w2, float(r @ r), 2.0 * J.T @ r
@@ -687,9 +699,10 @@ class _NLP:
                     f"decrement {rec.get('decrement', float('nan')):.2g})", max_steps)
 
     def _restore(self, w, tol=1e-10, max_it=20):
-        """w with every variable but z re-solved from the constraints by a damped Newton
-        method (None if that fails). The bounds of the phase durations and approach speeds are
-        the transcription's safeguards, not physics: only positive durations are required."""
+        """(w with every variable but z re-solved from the constraints by a damped Newton
+        method, (c, J_c) there), or None if that fails. The bounds of the phase durations and
+        approach speeds are the transcription's safeguards, not physics: only positive
+        durations are required."""
         iy = np.flatnonzero(self.kinds != "z")
         w = w.copy()
         c, Jc = self._jac_g()(w, [])
@@ -699,7 +712,7 @@ class _NLP:
                 return None
             norm = np.abs(c).max() if c.size else 0.0
             if norm < tol:
-                return w if np.all(w[self.kinds == "tau"] > 0) else None
+                return (w, (c, Jc)) if np.all(w[self.kinds == "tau"] > 0) else None
             try:
                 lu = spla.splu(_sparse(Jc)[:, iy].tocsc())
             except RuntimeError:
@@ -747,16 +760,18 @@ class _NLP:
                                    [self.g_jac, self.jac_g], ["x", "p"], ["g", "jac_g_x"])
         return self._jg
 
-    def jacobians(self, w):
-        """(r, J_r, c, J_c) at w as numpy / scipy.sparse."""
+    def jacobians(self, w, cg=None):
+        """(r, J_r, c, J_c) at w as numpy / scipy.sparse; `cg`, (c, J_c) already evaluated
+        at w, saves evaluating them again."""
         r, Jr = self._jac_r()(w)
-        c, Jc = self._jac_g()(w, [])
+        c, Jc = self._jac_g()(w, []) if cg is None else cg
         return (np.asarray(r).ravel(), _sparse(Jr), np.asarray(c).ravel(), _sparse(Jc))
 
-    def reduced_jacobian(self, w, fixed_z=()):
+    def reduced_jacobian(self, w, fixed_z=(), cg=None):
         """Whitened residuals and their total derivative with respect to z (the constraints
-        eliminating every other variable), z entries in `fixed_z` held."""
-        r, Jr, c, Jc = self.jacobians(w)
+        eliminating every other variable), z entries in `fixed_z` held (`cg` as for
+        `jacobians`)."""
+        r, Jr, c, Jc = self.jacobians(w, cg)
         iz = np.flatnonzero(self.kinds == "z")
         iy = np.flatnonzero(self.kinds != "z")
         Gy = Jc[:, iy].tocsc()
@@ -790,10 +805,11 @@ def fit_selection(ts, case=None, only=None, exclude=None, kinds=None, forward=No
     """The trials and table values a fit with these options uses: (trials with data, in file
     order; DataPoints with the file's fit.sigma applied; quantities skipped as not yet
     expressible at phase boundaries). kinds default to the file's fit.kinds, else sea_trial;
-    forward (trial ids fitted by forward simulation) to the file's fit.forward.
+    forward (trial ids fitted by forward simulation) to the file's fit.forward; the file's
+    fit.soft records join whatever their kind.
     UserError for an unknown kind or trial id, or when nothing is left to fit."""
     spec = ts.fit or {}
-    forward = set(spec.get("forward") or ()) if forward is None else set(forward)
+    forward = _forward_ids(spec, forward)
     soft = {tuple(str(k).split(":", 1)) for k in spec.get("soft") or ()}
     kinds = tuple(kinds or spec.get("kinds") or ("sea_trial",))
     for k in kinds:
@@ -832,8 +848,9 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
     record kinds to fit (default the file's fit.kinds, else sea_trial); start: starting values
     {name: value} (default the prior means); ship: a models.Ship to use instead of loading the
     set's ship (synthetic studies); forward: trial ids fitted by forward simulation instead of
-    multiple shooting (default the file's fit.forward; see `_Forward`). Returns a FitResult; raises UserError for bad input,
-    ManoeuvreError when a trial's events do not occur at the start, SolveError when IPOPT fails.
+    multiple shooting (default the file's fit.forward; see `_Forward`). Returns a FitResult;
+    raises UserError for bad input, ManoeuvreError when a trial's events do not occur at the
+    start, SolveError when neither IPOPT nor the polish after it (`_NLP.polish`) converges.
     """
     from models import load_ship
 
@@ -849,7 +866,7 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
     if prior_weight < 0 or not math.isfinite(prior_weight):
         raise UserError("--prior-weight must be a non-negative number")
     trials, data, skipped = fit_selection(ts, case, only, exclude, kinds, forward)
-    forward = set(spec.get("forward") or ()) if forward is None else set(forward)
+    forward = _forward_ids(spec, forward)
     ship = ship or load_ship(ts.ship, case=case)
     param_priors = {k: v for k, v in (spec.get("priors") or {}).items()
                     if not str(k).startswith("u0:")}
@@ -1004,9 +1021,7 @@ def verify(ship, nlp, fitted, data, model):
             rows.append({"trial": d.trial, "quantity": d.quantity, "index": d.index,
                          "nlp": float(mval), "simulator": None})
             continue
-        v = sim[d.quantity]
-        v = v[d.index - 1] if isinstance(v, list) and d.index and d.index <= len(v) else (
-            None if isinstance(v, list) else v)
+        v = _table_value(sim, d.quantity, d.index)
         if v is None:
             ok = False
             continue
@@ -1044,9 +1059,7 @@ def forward_objective(ship, trials, free, priors, data, prior_weight, z, runs=No
                     runs[d.trial] = (setup, sim)
             except ManoeuvreError:
                 return math.inf, None
-        v = sims[d.trial].get(d.quantity)
-        if isinstance(v, list):
-            v = v[d.index - 1] if d.index <= len(v) else None
+        v = _table_value(sims[d.trial], d.quantity, d.index)
         if v is None:
             return math.inf, None
         res.append((d.target - v) / d.sigma)

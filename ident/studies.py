@@ -240,8 +240,7 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
                      f"{'ok' if res.success else 'NOT successful'}, chi2 {res.chi2:.3g}")
         return entry
 
-    runs = []
-    runs.append(run(None, 1.0))
+    runs = [run(None, 1.0)]  # the nominal (its run never asks for nominal())
     for key in vary:
         for sign in (-1, 1):
             factor = 1.0 + sign * step_pct / 100.0

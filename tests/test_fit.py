@@ -263,6 +263,7 @@ def test_polish_finishes_a_fit_ipopt_stopped_short(twin_file, monkeypatch):
     assert res.solver["polish"]["decrement"] < F.POLISH_DECREMENT
     assert any("reduced-space Newton polish" in n for n in res.notes)
     for n in free:
+        # the polish stops at EDM < 1e-4, about 0.014 posterior std from the minimum
         std = ref.parameters[n]["std"]
         assert abs(res.values()[n] - ref.values()[n]) < 0.02 * std, n
     assert res.chi2 == pytest.approx(ref.chi2, rel=1e-3, abs=1e-6)
@@ -277,6 +278,8 @@ def test_forward_trial_fits_like_multiple_shooting(twin_file):
              forward=["zigzag_20_20_4"])
     assert ss.success and any("forward simulation" in n for n in ss.notes)
     for n in free:
+        # the transcriptions differ by discretisation (well below 1e-3 relative: the
+        # verification tolerance) and the forward derivatives by O(h^2) at h = 1e-3 std
         assert abs(ss.values()[n] - ms.values()[n]) < 0.01 * ms.parameters[n]["std"], n
         assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
 
