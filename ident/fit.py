@@ -44,6 +44,9 @@ PRIOR_REL = 0.3  # default prior std: 30 % of the nominal value ...
 PRIOR_ABS_MIN = 0.01  # ... but at least this (in the parameter's unit)
 SOLVER_OPTIONS = {}  # extra nlpsol options (benchmarks, experiments)
 GAUSS_NEWTON = True  # Gauss-Newton Hessian of the Lagrangian instead of the exact one
+#: The row of a forward-simulated trial that holds its steady approach speed (m/s), for an
+#: approach-speed prior (fit.priors "u0:TRIAL"); not a registry quantity.
+APPROACH_ROW = "approach_speed"
 FORWARD_FD_STEP = 1e-3  # central-difference step of a forward-simulated trial, in prior std
 POLISH_MAX_STEPS = 10  # reduced-space Newton steps after IPOPT stopped short (see _NLP.polish)
 # the polish has converged when the estimated distance to the minimum, EDM = decrement / 2,
@@ -51,6 +54,13 @@ POLISH_MAX_STEPS = 10  # reduced-space Newton steps after IPOPT stopped short (s
 # tolerance 0.1 x UP 1), i.e. the parameters within about 0.014 posterior std of it
 POLISH_DECREMENT = 2e-4
 POLISH_FD_STEP = 1e-4  # central-difference step of the reduced Hessian, in prior std
+#: The same where a trial is forward-simulated: its gradient is itself differenced (step
+#: FORWARD_FD_STEP), and a Hessian step three times that keeps the simulator's noise out of
+#: the curvature. At the catamaran's all-forward optimum the smallest eigenvalue came out
+#: -3.3 with 1e-4 (noise), -1.5 with 3e-3 and -42 with 1e-2 (truncation: the objective is far
+#: from quadratic, its curvature along that direction 23 at 0.03 std and 930 at 0.3), while
+#: the objective rises along that eigenvector both ways.
+POLISH_FD_STEP_FORWARD = 3e-3
 VERIFY_REL, VERIFY_SIGMA = 2e-3, 0.05  # verification: |NLP - simulator| <= max(rel |value|, k sigma)
 
 
@@ -274,7 +284,7 @@ class _Progress(ca.Callback):
 class _Forward(ca.Callback):
     """One trial fitted by single shooting: its table values (in `rows` order, (quantity,
     index) pairs) from the forward simulator as a function of the whitened parameters z,
-    with central-difference derivatives (step FORWARD_FD_STEP prior std).
+    with finite-difference derivatives (`_ForwardJacobian`).
 
     For trials whose model is not smooth enough for multiple shooting: the RoRo crash
     stops, where the crash-stop program's latch, the governor's idle floor and the pitch
@@ -285,13 +295,14 @@ class _Forward(ca.Callback):
     holds (the time to zero pitch). A run that fails (an event never reached) returns NaN,
     which IPOPT treats as an evaluation error and steps back from."""
 
-    def __init__(self, name, ship, trial, free, mean, std, rows):
+    def __init__(self, name, ship, trial, free, mean, std, rows, lo, hi):
         ca.Callback.__init__(self)
         self.ship, self.trial, self.free, self.rows = ship, trial, list(free), list(rows)
         self.mean, self.std = np.asarray(mean), np.asarray(std)
+        self.lo, self.hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
         self.cache = {}
-        self.construct(name, {"enable_fd": True, "fd_method": "central",
-                              "fd_options": {"h": FORWARD_FD_STEP, "h_iter": False}})
+        self.jac = None  # the Jacobian callback must outlive the graph that calls it
+        self.construct(name, {})
 
     def get_n_in(self):
         return 1
@@ -314,7 +325,9 @@ class _Forward(ca.Callback):
         try:
             theta = self.mean + self.std * np.asarray(key)
             s = self.ship.with_params(**dict(zip(self.free, theta)))
-            metrics = simulate(s, self.trial.spec, conditions=self.trial.conditions).metrics
+            res = simulate(s, self.trial.spec, conditions=self.trial.conditions)
+            # the steady approach speed (m/s) is a row too where it has a prior
+            metrics = dict(res.metrics, **{APPROACH_ROW: res.u0})
             for k, (q, index) in enumerate(self.rows):
                 v = _table_value(metrics, q, index)
                 if v is not None:
@@ -326,8 +339,63 @@ class _Forward(ca.Callback):
         self.cache[key] = out
         return out
 
+    def jacobian(self, z):
+        """d values / d z by central differences of step FORWARD_FD_STEP, one-sided where a
+        parameter is within a step of its bound (a parameter beyond its bound is not a ship,
+        e.g. a reversing-bucket efficiency above 1) or where one side's run fails."""
+        z = np.asarray(z, dtype=float).ravel()
+        J = np.full((len(self.rows), z.size), np.nan)
+        h = FORWARD_FD_STEP
+        f0 = self.values(z)
+        for k in range(z.size):
+            e = np.zeros(z.size)
+            e[k] = h
+            up = self.values(z + e) if z[k] + h <= self.hi[k] else None
+            dn = self.values(z - e) if z[k] - h >= self.lo[k] else None
+            ok_up = up is not None and np.all(np.isfinite(up))
+            ok_dn = dn is not None and np.all(np.isfinite(dn))
+            if ok_up and ok_dn:
+                J[:, k] = (up - dn) / (2 * h)
+            elif ok_up:
+                J[:, k] = (up - f0) / h
+            elif ok_dn:
+                J[:, k] = (f0 - dn) / h
+        return J
+
     def eval(self, arg):
         return [ca.DM(self.values(np.asarray(arg[0]).ravel()))]
+
+    def has_jacobian(self):
+        return True
+
+    def get_jacobian(self, name, inames, onames, opts):
+        self.jac = _ForwardJacobian(name, self, opts)
+        return self.jac
+
+
+class _ForwardJacobian(ca.Callback):
+    """The Jacobian of a `_Forward` (inputs z and its nominal output, as CasADi asks)."""
+
+    def __init__(self, name, forward, opts):
+        ca.Callback.__init__(self)
+        self.forward = forward
+        self.construct(name, opts)
+
+    def get_n_in(self):
+        return 2
+
+    def get_n_out(self):
+        return 1
+
+    def get_sparsity_in(self, i):
+        f = self.forward
+        return ca.Sparsity.dense(len(f.free)) if i == 0 else ca.Sparsity(len(f.rows), 1)
+
+    def get_sparsity_out(self, i):
+        return ca.Sparsity.dense(len(self.forward.rows), len(self.forward.free))
+
+    def eval(self, arg):
+        return [ca.DM(self.forward.jacobian(np.asarray(arg[0]).ravel()))]
 
 
 class _NLP:
@@ -455,14 +523,20 @@ class _NLP:
                 layout[tid, q] = [start + i for i in k] if isinstance(k, list) else start + k
             self.trial_vars[tid] = (tau, Xs, u0_var, n_var, uf_var)
         self.forwards = []  # the callbacks must outlive the graph that calls them
+        forward_u0 = {}  # trial id -> its simulated approach speed (m/s), for its prior
         for t in self.forward_trials:
             pts = [d for d in data if d.trial == t.id]
             rows = list(dict.fromkeys((d.quantity, d.index) for d in pts))
+            if t.id in (approach_priors or {}):
+                rows.append((APPROACH_ROW, None))
             cb = _Forward(f"forward_{len(self.forwards)}", ship, t, free, self.mean, self.std,
-                          rows)
+                          rows, lbw[:nfree], ubw[:nfree])
             self.forwards.append(cb)
             start = sum(m.numel() for m in models)
-            models.append(cb(z))
+            out = cb(z)
+            if rows[-1][0] == APPROACH_ROW:
+                forward_u0[t.id] = out[len(rows) - 1]
+            models.append(out)
             for k, (q, index) in enumerate(rows):
                 if index:
                     lst = layout.setdefault((t.id, q), [])
@@ -499,6 +573,10 @@ class _NLP:
         prior_rows = [z]
         self.approach_priors = {}
         for tid, (mean_u, std_u) in (approach_priors or {}).items():
+            if tid in forward_u0:
+                prior_rows.append((forward_u0[tid] - mean_u) / std_u)
+                self.approach_priors[tid] = (mean_u, std_u)
+                continue
             var = self.trial_vars.get(tid, (None,) * 5)[2]
             if var is None:
                 raise UserError(f"fit.priors u0:{tid}: trial {tid} has no free approach speed "
@@ -585,9 +663,51 @@ class _NLP:
             sys.stderr.write("\n")
         st = solver.stats()
         return np.asarray(sol["x"]).ravel(), {
-            "status": st.get("return_status"), "ipopt_success": bool(st.get("success")),
+            "method": "ipopt", "status": st.get("return_status"), "ipopt_success": bool(st.get("success")),
             "iterations": int(st.get("iter_count", cb.iter)), "wall_s": wall,
             "objective": float(sol["f"]), "converged": bool(st.get("success"))}
+
+    def solve_least_squares(self, w0, quiet=False, max_nfev=200):
+        """The fit when every trial is forward-simulated (no states, no constraints): a
+        bounded nonlinear least-squares problem in the whitened parameters alone, solved by
+        scipy's trust-region-reflective method (Branch, Coleman & Li 1999) with the forward
+        trials' finite-difference Jacobian. IPOPT's interior point, on the same problem,
+        reached the optimum's objective to 1e-4 in 30 iterations and then stalled for
+        hundreds at a parameter on its bound: its dual-infeasibility test cannot be met with
+        differenced derivatives. Returns (w, solver record) as `solve`; the polish decides
+        convergence by the Newton decrement as after IPOPT."""
+        from scipy.optimize import least_squares
+
+        r_fun = ca.Function("r", [self.w], [self.r])
+        j_fun = ca.Function("J", [self.w], [ca.jacobian(self.r, self.w)])
+        count = [0]
+
+        def fun(z):
+            count[0] += 1
+            out = np.asarray(r_fun(z)).ravel()
+            if not quiet:
+                sys.stderr.write(f"\r  least-squares evaluation {count[0]:4d}  objective "
+                                 f"{out @ out:.6g}   ")
+                sys.stderr.flush()
+            # a failed run (NaN) as a large residual: the trust region shrinks away from it
+            return np.where(np.isfinite(out), out, 1e6)
+
+        lo, hi = self.lbw.copy(), self.ubw.copy()
+        z0 = np.clip(np.asarray(w0, dtype=float), lo, hi)
+        t0 = time.perf_counter()
+        self.build_s = 0.0
+        res = least_squares(fun, z0, jac=lambda z: np.asarray(j_fun(z)), bounds=(lo, hi),
+                            method="trf", x_scale=1.0, ftol=1e-10, xtol=1e-10, gtol=1e-10,
+                            max_nfev=max_nfev)
+        wall = time.perf_counter() - t0
+        if not quiet:
+            sys.stderr.write("\n")
+        ok = bool(res.success) and bool(np.all(np.isfinite(res.fun)))
+        return np.asarray(res.x, dtype=float), {
+            "method": "least_squares", "status": f"least_squares: {res.message}",
+            "ipopt_success": False, "iterations": int(res.njev or res.nfev),
+            "evaluations": int(res.nfev), "wall_s": wall,
+            "objective": float(res.fun @ res.fun), "converged": False, "ls_success": ok}
 
     def polish(self, w, ipopt, quiet=True, max_steps=None):
         """A reduced-space Newton polish after IPOPT stopped short: (w, solver record).
@@ -604,7 +724,9 @@ class _NLP:
         within the bounds; a parameter on its bound with the gradient pushing out stays
         there. Converged when the Newton decrement g^T H^-1 g (twice the objective still to
         gain, chi-square units) is below POLISH_DECREMENT (MINUIT's criterion) with the true
-        Hessian positive definite; otherwise the record says not converged, and why."""
+        Hessian positive definite (where trials are forward-simulated, and the gradient is
+        itself differenced, to within the Hessian's asymmetry); otherwise the record says
+        not converged, and why."""
         max_steps = POLISH_MAX_STEPS if max_steps is None else max_steps
         iz = np.flatnonzero(self.kinds == "z")
         lo, hi = self.lbw[iz], self.ubw[iz]
@@ -640,7 +762,7 @@ class _NLP:
         if cur is None:
             cur = (w, ipopt["objective"], None)
             return done(False, "the constraints cannot be re-solved at IPOPT's last point", 0)
-        h = POLISH_FD_STEP
+        h = POLISH_FD_STEP_FORWARD if self.forward_trials else POLISH_FD_STEP
         for step in range(max_steps):
             w_c, f, g = cur
             z = w_c[iz]
@@ -660,15 +782,19 @@ class _NLP:
                                     f"from the point in {self.free[k]}", step)
                     cols.append(res[2][k_free])
                 H[:, j] = (cols[0] - cols[1]) / (2 * h)
+            # the asymmetry of the differenced Hessian estimates its error: eigenvalues are
+            # known to within it (zero with exact gradients, so the test stays strict there)
+            asym = float(np.abs(H - H.T).max()) if n else 0.0
             H = 0.5 * (H + H.T)
             lam, V = np.linalg.eigh(H)
-            pd = bool(lam.min() > 0)
+            pd = bool(lam.min() > -asym) if self.forward_trials else bool(lam.min() > 0)
             lam_m = np.maximum(np.abs(lam), 1e-8 * max(1.0, np.abs(lam).max()))
             gf = g[k_free]
             dz_f = -(V @ ((V.T @ gf) / lam_m))
             decrement = float(-gf @ dz_f)
             rec["decrement"] = decrement
             rec["hessian_min_eig"] = float(lam.min())
+            rec["hessian_asymmetry"] = asym
             if decrement < POLISH_DECREMENT and pd:
                 return done(True, f"converged in {step} steps: objective {f:.8g}, Newton "
                             f"decrement {decrement:.2g}", step)
@@ -904,17 +1030,23 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
                      + ", ".join(t.id for t in fwd))
     nlp = _NLP(ship, shoots, free, priors, data, prior_weight, approach, fwd)
     w0 = nlp.initial_guess(z0)
-    w, solver = nlp.solve(w0, quiet=quiet)
+    if nlp.g.numel():
+        w, solver = nlp.solve(w0, quiet=quiet)
+    else:  # every trial forward-simulated: no constraints
+        w, solver = nlp.solve_least_squares(w0, quiet=quiet)
     if not solver["ipopt_success"]:
         w, solver = nlp.polish(w, solver, quiet=quiet)
         if solver["converged"]:
-            notes.append(f"IPOPT stopped with {solver['polish']['ipopt_status']} after "
+            what = ("IPOPT stopped with" if solver["method"] == "ipopt"
+                    else "scipy's least-squares solver stopped with")
+            notes.append(f"{what} {solver['polish']['ipopt_status']} after "
                          f"{solver['iterations']} iterations (objective "
                          f"{solver['polish']['objective_before']:.8g}); a reduced-space "
                          f"Newton polish {solver['polish']['reason']}")
     if not solver["converged"]:
         why = f"; polish: {solver['polish']['reason']}" if "polish" in solver else ""
-        err = SolveError(f"IPOPT did not converge: {solver['status']} after "
+        err = SolveError(f"{'IPOPT' if solver['method'] == 'ipopt' else 'the fit'} did not "
+                         f"converge: {solver['status']} after "
                          f"{solver['iterations']} iterations{why}")
         err.solver = solver
         raise err

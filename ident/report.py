@@ -25,6 +25,8 @@ from .errors import ShipidentError, UserError
 #: the usual acceptance of a least-squares fit (with no residual beyond 3 sigma): the data
 #: reproduced within their sigmas; issue 6 asks it of the catamaran
 CHI2_PER_DOF_MAX = 2.0
+#: How the report names the solver that ran (FitResult.solver["method"]).
+SOLVER_NAMES = {"ipopt": "IPOPT", "least_squares": "least-squares (scipy trf)"}
 
 
 def _plt():
@@ -91,7 +93,7 @@ def write_report(rec, out_dir):
     verdict = ("<p class='ok'>The fit converged and its re-simulation agrees with the NLP: "
                "success.</p>" if success else
                "<p class='bad'>This fit did NOT succeed: "
-               + _esc(f"IPOPT status {solver.get('status')}, verification "
+               + _esc(f"solver status {solver.get('status')}, verification "
                       f"{'ok' if verification.get('ok') else 'failed'}")
                + ". Do not use its values for predictions.</p>")
     und = rec.get("identifiability", {}).get("unidentifiable", [])
@@ -117,7 +119,8 @@ def write_report(rec, out_dir):
         ("chi-square", _num(chi2)), ("effective degrees of freedom", _num(dof)),
         ("chi-square per effective dof", _num(chi2 / dof) if chi2 is not None and dof else "n/a"),
         ("prior weight", _num(rec.get("prior_weight"))),
-        ("solver", _esc(f"{solver.get('status')}, {solver.get('iterations')} IPOPT iterations"
+        ("solver", _esc(f"{solver.get('status')}, {solver.get('iterations')} "
+                        f"{SOLVER_NAMES.get(solver.get('method', 'ipopt'), 'solver')} iterations"
                         + (f" and {solver['polish'].get('steps')} polish steps"
                            if isinstance(solver.get("polish"), dict) else "")
                         + f", {solver.get('wall_s', float('nan')):.2f} s")),

@@ -284,6 +284,37 @@ def test_forward_trial_fits_like_multiple_shooting(twin_file):
         assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
 
 
+def test_all_forward_fit_is_a_least_squares_problem_with_the_same_answer(twin_file):
+    """With every trial forward-simulated the NLP has no constraints: scipy's bounded least
+    squares solves it, and gives the multiple-shooting fit's values and std."""
+    free, only = ["N_r", "Y_v"], ["turn_35_1", "zigzag_20_20_4"]
+    ms = fit(twin_file, free=free, kinds=["simulation"], only=only)
+    ss = fit(twin_file, free=free, kinds=["simulation"], only=only, forward=only)
+    assert ss.success and ss.solver["method"] == "least_squares"
+    assert ss.verification["ok"]
+    for n in free:
+        assert abs(ss.values()[n] - ms.values()[n]) < 0.01 * ms.parameters[n]["std"], n
+        assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
+
+
+def test_forward_jacobian_is_one_sided_at_a_bound(ship, twin_file):
+    """A step beyond a bound is not a ship (with_params refuses it): there the forward
+    Jacobian is the one-sided difference from inside, elsewhere the central one."""
+    ts = load_trialset(twin_file)
+    trial = next(t for t in ts.trials if t.id == "turn_35_1")
+    mean, std = [ship.params["N_r"].value], [0.1 * abs(ship.params["N_r"].value)]
+    rows = [("tactical_diameter_m", None)]
+    h = F.FORWARD_FD_STEP
+    z = np.array([0.3])
+    free_cb = F._Forward("fw_free", ship, trial, ["N_r"], mean, std, rows, [-np.inf], [np.inf])
+    capped = F._Forward("fw_cap", ship, trial, ["N_r"], mean, std, rows, [-np.inf], [0.3])
+    f0, up, dn = (free_cb.values(z + d)[0] for d in (0.0, h, -h))
+    assert free_cb.jacobian(z)[0, 0] == pytest.approx((up - dn) / (2 * h), rel=1e-12)
+    assert capped.jacobian(z)[0, 0] == pytest.approx((f0 - dn) / h, rel=1e-12)
+    # and the two agree to O(h) (a smooth quantity): the one-sided value is a derivative
+    assert capped.jacobian(z)[0, 0] == pytest.approx(free_cb.jacobian(z)[0, 0], rel=0.01)
+
+
 def test_forward_trial_must_exist(twin_file):
     with pytest.raises(F.UserError, match="fit.forward.*no trial 'nope'"):
         fit(twin_file, free=["N_r"], kinds=["simulation"], forward=["nope"])

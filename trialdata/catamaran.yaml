@@ -294,6 +294,9 @@ fit:
     +29 % (0.35 std), C_cf -6.7 / +5.9 % (1.0 std), jet_flow_coef -6.0 / +5.9 % (0.83 std),
     chi2 33.6 / 43.3 against 37.8.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, C_cf, jet_slew_rate, jet_flow_coef, jet_eta_rev]
+  forward: [zigzag30_rpm1940, zigzag30_rpm1000, turn30_rpm1940, turn0_rpm1940_600, stop_rpm1940,
+            accel_rpm1940]
+  soft: ["turn30_rpm1940:speed_loss_pct", "accel_rpm1940:time_to_speed_s"]
   priors:
     N_r: {rel: 0.8}
     N_v: {rel: 0.35}
