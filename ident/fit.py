@@ -772,16 +772,28 @@ class _NLP:
             n = len(k_free)
             H = np.zeros((n, n))
             for j, k in enumerate(k_free):
+                # central differences, one-sided within a step of a bound (beyond it the
+                # parameter set refuses the value)
                 cols = []
                 for sgn in (1.0, -1.0):
                     zk = z.copy()
                     zk[k] += sgn * h
+                    if not lo[k] <= zk[k] <= hi[k]:
+                        cols.append(None)
+                        continue
                     res = evaluate(zk, w_c)
                     if res is None:
                         return done(False, f"the model cannot be evaluated {h:g} prior std "
                                     f"from the point in {self.free[k]}", step)
                     cols.append(res[2][k_free])
-                H[:, j] = (cols[0] - cols[1]) / (2 * h)
+                up, dn = cols
+                if up is None and dn is None:
+                    return done(False, f"the bounds of {self.free[k]} are closer than the "
+                                f"Hessian's step {h:g} prior std", step)
+                if up is not None and dn is not None:
+                    H[:, j] = (up - dn) / (2 * h)
+                else:
+                    H[:, j] = (up - g[k_free]) / h if up is not None else (g[k_free] - dn) / h
             # the asymmetry of the differenced Hessian estimates its error: eigenvalues are
             # known to within it (zero with exact gradients, so the test stays strict there)
             asym = float(np.abs(H - H.T).max()) if n else 0.0
