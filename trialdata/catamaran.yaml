@@ -253,47 +253,60 @@ readings:
 fit:
   note: >-
     Issue 6 set-up (hull: models.catamaran.CatamaranHull). Free: the yaw derivatives and their
-    Froude-number dependence (the seed's derivatives 'amended in term of the speed'; the
-    trials' overshoots fall with rpm at 1940 and after the first overshoot there, and rise at
-    1000 rpm, which speed-independent derivatives cannot give), the cross-flow coefficient,
-    the nozzle slew rate (assumed 15 deg/s; it sets how the two zig-zags differ when the
-    derivatives do not), the jets' flow per rpm (with the approach-speed prior below: the
-    full speed at 1940 rpm is not in the seed) and the buckets' astern effectiveness (the
-    stop). Prior widths: the spread of the two sources pooled for the hull prior (Clarke per
-    demihull against the Delft catamaran 372: N'_r -0.070 against -0.014, so 0.8 of the
-    pooled value; N'_v -0.145 against -0.265, 0.35), 0.5 on the cross-flow coefficient and
-    0.6 on the slew rate (both assumptions), 0.5 on the jets' flow per rpm (it balances an
-    assumed resistance at an assumed speed), the default 30 % elsewhere, 0 +- 2 and 0 +- 20
-    on the Froude-number coefficients (a twentieth of their range). Status 2026-12-17 (session 3):
-    the full fit converges (IPOPT's Gauss-Newton iterations crawl to its 300-iteration limit
-    at objective 66.17, then the reduced-space Newton polish converges in 3 steps to 66.09;
-    about 3.5 min): chi2 37.8 on 8.75 effective dof, 4.3 per dof against the target of 2
-    (MISSED), largest |z| 2.76 (no residual beyond 3 sigma). The misfit is the 1940 rpm
-    zig-zag: 13, 5, 5, 7, 6 deg measured, 9.4 then 10.2-10.6 fitted; a quadratic in the
-    Froude number cannot make the first overshoot the largest and the later ones, at lower
-    speed, less than half of it while the 1000 rpm zig-zag's rise from 11 to 17-18 deg
-    (fitted 8.7, 19.1, 16.0, 17.5, 16.7). jet_eta_rev ends on its bound 1 (the stop is still
-    3.6 s slow: 17.6 s against 14). The paper's simulated speed loss (40 %) and acceleration
-    time (50 s) are ready as soft targets (sigma_pct 25 and 30 on their records; the fit's
-    `soft` key), but with either of them added IPOPT does not find a feasible point from the
-    convex start (restoration phase to the iteration limit; with the acceleration fitted by
-    forward simulation too), so they are not in this default fit. Before: the zig-zags alone
-    with N_r, N_r_fn1, N_r_fn2 and jet_slew_rate fit to chi2 13.4 on 8.0 effective dof.
-    The jets' flow per rpm had a prior std of 0.01 m3/s/rpm, six times its value (a floor
-    meant for non-dimensional coefficients), which is now 50 % of it.
-    Leave-one-out (`shipident study loo catamaran`, about 40 min on a loaded 2-core
-    machine): 3 of 5 refits succeed (one only from the nominal fit's values); without the
-    1940 rpm zig-zag its overshoots are predicted at 19.8-20.0 deg (z -1.3 to -3.5), without
-    the 30 deg turn its diameter at 165 m (90 measured, z -4.2), without the
-    differential-thrust turn 1145 m (288, z -3.1): 6 of 7 left-out values beyond 3 sigma,
-    so each trial type carries parameters the others do not determine. Without the 1000 rpm
-    zig-zag or the stop no refit converges (IPOPT ends infeasible). Particulars +-10 %
-    (`shipident study particulars catamaran --vary Lpp_m,displacement_t`): length -10 % does
-    not converge (the polish stops with decrement 2.5); length +10 % moves every value by at
-    most 10 % (N_v), at most 0.73 nominal std (C_cf); displacement -/+10 %: N_r_fn1 -23 /
-    +29 % (0.35 std), C_cf -6.7 / +5.9 % (1.0 std), jet_flow_coef -6.0 / +5.9 % (0.83 std),
-    chi2 33.6 / 43.3 against 37.8.
-  free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, C_cf, jet_slew_rate, jet_flow_coef, jet_eta_rev]
+    Froude-number dependence, and that of the sway derivative Y_v (the seed's derivatives
+    'amended in term of the speed'; the trials' overshoots fall with rpm at 1940 and after the
+    first overshoot there, and rise at 1000 rpm, which speed-independent derivatives cannot
+    give), the cross-flow coefficient, the nozzle slew rate (assumed 15 deg/s; it sets how the
+    two zig-zags differ when the derivatives do not), the jets' flow per rpm (with the
+    approach-speed prior below: the full speed at 1940 rpm is not in the seed) and the
+    buckets' astern effectiveness (the stop). Prior widths: the spread of the two sources
+    pooled for the hull prior (Clarke per demihull against the Delft catamaran 372: N'_r
+    -0.070 against -0.014, so 0.8 of the pooled value; N'_v -0.145 against -0.265, 0.35), 0.5
+    on the cross-flow coefficient and 0.6 on the slew rate (both assumptions), 0.5 on the
+    jets' flow per rpm (it balances an assumed resistance at an assumed speed), the default
+    30 % elsewhere, 0 +- 2 and 0 +- 20 on the Froude-number coefficients (a twentieth of their
+    range). Every trial is fitted by forward simulation (`forward`): with no shooting states
+    left the fit is a bounded least-squares problem in the parameters (scipy's
+    trust-region-reflective solver), which converges from the prior in about 20 iterations
+    and 30-45 s; the multiple-shooting NLP crawled for 3.5 min and, with the soft targets,
+    found no feasible point. The paper's simulated speed loss (40 %, sigma 25 %) and
+    acceleration time (50 s, sigma 30 %) are in the fit as soft targets (`soft`).
+    Status 2026-12-17 (session 4): chi2 24.6 on 9.55 effective dof, 2.58 per dof against
+    the target of 2 (MISSED), largest |z| 2.17 (no residual beyond 3 sigma: met). The misfit
+    is still the shape of the 1940 rpm zig-zag: 13, 5, 5, 7, 6 deg measured, 8.7 then
+    8.6-8.7 fitted (1000 rpm: 11, 17, 17, 18, 16 against 9.1, 16.1, 17.1, 17.4, 17.4); turns
+    91.1 m (90) and 291 m (288); stop 61.7 m / 15.7 s (54 m / 14 s); speed loss 57.5 %
+    (40, z -1.75) and acceleration 27 s (50, z +1.5). Y_v_fn1 = 4.7 +- 0.8 (2.4 prior std
+    from 0) is what the data add: with the nine parameters before it (no Froude dependence
+    of Y_v) chi2 was 39.7 on 10.7 dof (3.7 per dof; 37.8 on 8.75 without the soft targets).
+    Tried and not kept: N_v_fn2 as well (chi2 41.0, a worse local minimum), N_v_fn2, Y_r_fn1
+    and Y_v_fn1 (23.2 on 9.33, 2.48 per dof, two more parameters the data do not
+    determine), Y_v_fn1 and Y_v_fn2 (27.7, another local minimum), Y_v_fn1 with the bucket
+    stroke time and the engine's time constant (23.2 on 9.4, 2.47; bucket 1.7 +- 0.7 s
+    against the assumed 2.5); the bucket and engine times without Y_v_fn1 do not converge
+    (the polish finds no descent at decrement 0.11). No Froude polynomial tried makes the
+    first 1940 rpm overshoot the largest and the later ones, a few percent slower, less than
+    half of it: the trials imply a yaw stability that changes more steeply with speed than
+    these low-order forms can, or something the model lacks (running trim, the jets' inlet
+    at the changing speed).
+    Leave-one-out (`shipident study loo catamaran`, 3.3 min): all 6 refits converge (before
+    3 of 5); 16 left-out values predicted, 4 beyond 3 sigma, all from the refit without the
+    1000 rpm zig-zag, which predicts its overshoots 2-5 at 3.0-3.1 deg (16-18 measured, z 5.9
+    to 6.9): the Froude polynomials, fitted at the 1940 rpm speeds only, extrapolate to a
+    far too stable ship at 1000 rpm. Without the 1940 rpm zig-zag its overshoots come out at
+    17.3-17.5 deg (z -0.8 to -2.7); without the 30 deg turn its diameter at 84 m (90, z 0.12);
+    without the differential-thrust turn 872 +- 344 m (288, z -1.7); without the stop 75.5 m
+    and 25.8 s (z -2.0, -1.8); without the acceleration 26.7 s (50, z 1.5).
+    Particulars +-10 % (`shipident study particulars catamaran --vary Lpp_m,displacement_t`,
+    5.8 min): all 4 refits converge (before 3 of 4); every fitted value moves by at most 1
+    nominal std (largest: jet_eta_rev -0.97 std for length, the jets' flow 0.65, Y_v_fn1
+    0.56), chi2 32.7 / 23.3 for length -/+10 % and 23.8 / 27.0 for displacement, against
+    24.6: the assumed particulars matter less than the data's uncertainty.
+    Before (session 3, nine parameters without Y_v_fn1, multiple shooting, no soft targets):
+    chi2 37.8 on 8.75 dof; leave-one-out 3 of 5 refits, 6 of 7 left-out values beyond 3
+    sigma; particulars 3 of 4 refits.
+  free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, Y_v_fn1, C_cf, jet_slew_rate, jet_flow_coef,
+         jet_eta_rev]
   forward: [zigzag30_rpm1940, zigzag30_rpm1000, turn30_rpm1940, turn0_rpm1940_600, stop_rpm1940,
             accel_rpm1940]
   soft: ["turn30_rpm1940:speed_loss_pct", "accel_rpm1940:time_to_speed_s"]
