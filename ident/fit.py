@@ -35,8 +35,8 @@ import scipy.sparse.linalg as spla
 
 from .errors import ManoeuvreError, SolveError, UserError
 from .registry import METRICS, default_sigma
-from .shooting import FITTABLE, M_SUB, TAU_MAX, TAU_MIN, TRACK, boundary_function, \
-    interval_functions, prepare_trial
+from .shooting import FITTABLE, M_SUB, TAU_MAX, TAU_MIN, TRACK, approach_speed_free, \
+    boundary_function, interval_functions, prepare_trial
 from .simulate import prepare, run_setup, simulate
 
 IDENT_THRESHOLD = 0.1  # singular value (data sigma per prior std) below which a direction is undetermined
@@ -527,7 +527,7 @@ class _NLP:
         for t in self.forward_trials:
             pts = [d for d in data if d.trial == t.id]
             rows = list(dict.fromkeys((d.quantity, d.index) for d in pts))
-            if t.id in (approach_priors or {}):
+            if t.id in (approach_priors or {}) and approach_speed_free(ship, t):
                 rows.append((APPROACH_ROW, None))
             cb = _Forward(f"forward_{len(self.forwards)}", ship, t, free, self.mean, self.std,
                           rows, lbw[:nfree], ubw[:nfree])

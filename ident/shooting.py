@@ -190,15 +190,27 @@ def prepare_trial(ship, trial, p_values, run=None):
     for j, T in enumerate(T0):
         node_t += list(times[j] + T * np.arange(1, N[j] + 1) / N[j])
     guess = np.array([np.interp(node_t, t_rows, c) for c in cols])
+    return TrialShooting(trial, setup, sim, setup.protocol.side, T0, N, controls,
+                         _scales(ship, setup.U0), guess, n_free=revolutions_free(ship, trial),
+                         u0_fixed=trial.conditions.u0 is not None)
+
+
+def revolutions_free(ship, trial):
+    """True where a trial's approach revolutions are unknowns that hold its given approach
+    speed (no rpm or rps given, and the revolutions are the ship's throttle); then its
+    approach speed is fixed. The revolutions are an NLP variable only where they are the
+    throttle: a plant ship's approach (lever, shaft, governor, pitch states) stays at the
+    starting parameters' steady point, and the verification's re-simulation shows whether
+    the fitted values moved it."""
     cond = trial.conditions
     n_given = cond.rps is not None or cond.rpm is not None
-    # The revolutions are an NLP variable only where they are the throttle: a plant ship's
-    # approach (lever, shaft, governor, pitch states) stays at the starting parameters' steady
-    # point, and the verification's re-simulation shows whether the fitted values moved it.
-    n_free = not n_given and "n_cmd" in ship.operation.throttle
-    return TrialShooting(trial, setup, sim, setup.protocol.side, T0, N, controls,
-                         _scales(ship, setup.U0), guess, n_free=n_free,
-                         u0_fixed=cond.u0 is not None)
+    return not n_given and "n_cmd" in ship.operation.throttle
+
+
+def approach_speed_free(ship, trial):
+    """True where a trial's approach speed follows from the parameters (neither given nor
+    held by free revolutions): what an approach-speed prior (fit.priors u0:TRIAL) needs."""
+    return trial.conditions.u0 is None and not revolutions_free(ship, trial)
 
 
 def boundary_quantities(spec, side, ends, cum_t, U0, L, names, track=True):

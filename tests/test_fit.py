@@ -315,6 +315,30 @@ def test_forward_jacobian_is_one_sided_at_a_bound(ship, twin_file):
     assert capped.jacobian(z)[0, 0] == pytest.approx(free_cb.jacobian(z)[0, 0], rel=0.01)
 
 
+def test_approach_speed_prior_on_a_forward_trial():
+    """fit.priors u0:TRIAL on a forward-simulated trial acts on its simulated approach speed:
+    a tight prior at 15 kn makes the jets' flow per rpm give 15 kn at 1940 rpm (the built-in
+    flow gives about 22 kn)."""
+    ts = load_trialset("catamaran")
+    tid = "zigzag30_rpm1940"
+    ts.fit = {"priors": {f"u0:{tid}": {"mean": "15 kn", "std": "0.05 kn"}}}
+    res = fit(ts, free=["jet_flow_coef"], only=[tid], forward=[tid])
+    assert res.success
+    trial = next(t for t in ts.trials if t.id == tid)
+    s = load_ship("catamaran").with_params(**res.values())
+    u0 = F.simulate(s, trial.spec, conditions=trial.conditions).u0
+    assert u0 == pytest.approx(15 * 1852 / 3600, abs=0.2 * 1852 / 3600)
+
+
+def test_approach_speed_prior_needs_a_free_approach_speed(twin_file):
+    # the twin's approaches run at a given speed with the revolutions solved for it
+    ts = load_trialset(twin_file)
+    ts.fit = {"priors": {"u0:turn_35_1": {"mean": 7.0, "std": 0.1}}}
+    for forward in ([], ["turn_35_1"]):
+        with pytest.raises(F.UserError, match="u0:turn_35_1.*no free approach speed"):
+            fit(ts, free=["N_r"], kinds=["simulation"], only=["turn_35_1"], forward=forward)
+
+
 def test_forward_trial_must_exist(twin_file):
     with pytest.raises(F.UserError, match="fit.forward.*no trial 'nope'"):
         fit(twin_file, free=["N_r"], kinds=["simulation"], forward=["nope"])
