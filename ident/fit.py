@@ -62,6 +62,10 @@ POLISH_FD_STEP = 1e-4  # central-difference step of the reduced Hessian, in prio
 #: the objective rises along that eigenvector both ways.
 POLISH_FD_STEP_FORWARD = 3e-3
 VERIFY_REL, VERIFY_SIGMA = 2e-3, 0.05  # verification: |NLP - simulator| <= max(rel |value|, k sigma)
+#: Fraction of a run's largest speed below which its rows do not count in the Froude range of
+#: the speed-dependent derivatives (`speed_dependence`): there the hull forces, which scale
+#: with U^2, are below 6 % of their full-speed size (a stop's or a start's last/first rows).
+SPEED_RANGE_FLOOR = 0.25
 
 
 @dataclass
@@ -1127,6 +1131,15 @@ def _result(ts, ship, case, nlp, w, solver, data, priors, start_info, notes):
     chi2 = float(np.sum(r[:nd] ** 2))
     fitted = {n: float(v) for n, v in zip(free, theta)}
     verification = verify(ship, nlp, fitted, data, model)
+    for n, rec in verification["speed_dependence"].items():
+        if rec["sign_change"]:
+            notes.append(
+                f"{n} changes sign within the fitted trials' Froude numbers "
+                f"{rec['froude_range'][0]:.3f}-{rec['froude_range'][1]:.3f}: its speed factor "
+                f"1 + {n}_fn1 dFn + {n}_fn2 dFn^2 (about Fn_ref {rec['fn_ref']:.3f}) runs from "
+                f"{rec['factor_range'][0]:.2f} to {rec['factor_range'][1]:.2f}; a hull "
+                "derivative that flips sign with speed is not physical, so the fit uses the "
+                "polynomial beyond what it can stand for")
     parameters = {}
     for k, n in enumerate(free):
         par = ship.params[n]
@@ -1148,14 +1161,16 @@ def _result(ts, ship, case, nlp, w, solver, data, priors, start_info, notes):
 
 
 def verify(ship, nlp, fitted, data, model):
-    """Re-simulate every fitted trial with the forward simulator at the fitted values."""
+    """Re-simulate every fitted trial with the forward simulator at the fitted values; with
+    the speed-dependent derivatives' range over those runs (`speed_dependence`)."""
     fitted_ship = ship.with_params(**fitted)
     worst, ok, rows = 0.0, True, []
-    sims = {}
+    sims, runs = {}, []
     for trial in [ts.trial for ts in nlp.shoots] + list(nlp.forward_trials):
         try:
-            sims[trial.id] = simulate(fitted_ship, trial.spec,
-                                      conditions=trial.conditions).metrics
+            run = simulate(fitted_ship, trial.spec, conditions=trial.conditions)
+            sims[trial.id] = run.metrics
+            runs.append(run)
         except ManoeuvreError as exc:
             sims[trial.id] = exc
     for d, mval in zip(data, model):
@@ -1177,7 +1192,42 @@ def verify(ship, nlp, fitted, data, model):
         rows.append({"trial": d.trial, "quantity": d.quantity, "index": d.index,
                      "nlp": float(mval), "simulator": float(v)})
     return {"max_rel_diff": worst, "tolerance": {"rel": VERIFY_REL, "sigma": VERIFY_SIGMA},
-            "ok": ok, "compared": rows}
+            "ok": ok, "compared": rows,
+            "speed_dependence": speed_dependence(fitted_ship, runs)}
+
+
+def speed_dependence(ship, runs):
+    """{NAME: record} for every derivative of `ship` made a function of the Froude number
+    (models.empirical.speed_dependent) with a non-zero coefficient: the Froude range the
+    simulated `runs` cover (rows above SPEED_RANGE_FLOOR of each run's largest speed) and the
+    range of NAME's speed factor there. A factor that reaches zero means the derivative
+    changes sign within the fitted trials: for a damping or stability derivative that is not
+    physical, and says the polynomial has been fitted beyond what it can stand for."""
+    from models.empirical import G, speed_factor
+
+    fn_ref = ship.const.get("Fn_ref")
+    names = [n[:-4] for n in ship.params.names if n.endswith("_fn1")
+             and f"{n[:-4]}_fn2" in ship.params.names]
+    coef = {n: (ship.params[f"{n}_fn1"].value, ship.params[f"{n}_fn2"].value) for n in names}
+    coef = {n: c for n, c in coef.items() if c != (0.0, 0.0)}
+    if fn_ref is None or not coef or not runs:
+        return {}
+    spans = []
+    for run in runs:
+        traj = run.trajectory
+        U = np.hypot(traj["u"].to_numpy(), traj["v"].to_numpy())
+        U = U[U >= SPEED_RANGE_FLOOR * U.max()]
+        spans.append((U.min(), U.max()))
+    lo = min(a for a, _ in spans) / math.sqrt(G * ship.L)
+    hi = max(b for _, b in spans) / math.sqrt(G * ship.L)
+    Fn = np.linspace(lo, hi, 201)
+    out = {}
+    for n, (a, b) in coef.items():
+        f = speed_factor(a, b, Fn, fn_ref)
+        out[n] = {"froude_range": [float(lo), float(hi)], "fn_ref": float(fn_ref),
+                  "factor_range": [float(f.min()), float(f.max())],
+                  "sign_change": bool(f.min() <= 0.0 < f.max() or f.max() <= 0.0)}
+    return out
 
 
 # -- convex start ---------------------------------------------------------------------------------

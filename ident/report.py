@@ -96,6 +96,14 @@ def write_report(rec, out_dir):
                + _esc(f"solver status {solver.get('status')}, verification "
                       f"{'ok' if verification.get('ok') else 'failed'}")
                + ". Do not use its values for predictions.</p>")
+    flipped = [n for n, d in verification.get("speed_dependence", {}).items()
+               if d.get("sign_change")]
+    if flipped:
+        verdict += ("<p class='bad'>"
+                    + _esc("Physically implausible: " + ", ".join(flipped) + " change sign "
+                           "within the Froude numbers of the fitted trials (their speed "
+                           "polynomials; see the notes). The fit reproduces the data with "
+                           "derivatives no hull has there.") + "</p>")
     und = rec.get("identifiability", {}).get("unidentifiable", [])
     dof = rec.get("dof_effective")
     chi2 = rec.get("chi2")

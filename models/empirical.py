@@ -21,7 +21,7 @@ taken from public transcriptions that agree with each other, named below):
 * `ittc57_cf`, `ittc_resistance`, `wetted_surface_mumford`: ITTC 1957 model-ship correlation
   line with a form factor (ITTC Recommended Procedure 7.5-02-02-01, resistance test; the
   (1 + k) C_F + C_R decomposition), for resistance priors.
-* `speed_dependent`, `speed_dependent_parameters`: a derivative as a smooth function of the
+* `speed_dependent`, `speed_dependent_parameters`, `speed_factor`: a derivative as a smooth function of the
   instantaneous Froude number (seed 000: "hydrodynamic derivatives ... amended in term of the
   speed", Sec. 6).
 * `KijimaHull`: a hull Component in Kijima's own form, with optional speed dependence.
@@ -296,8 +296,15 @@ def speed_dependent(ctx, name, fn_ref, g=G):
     Fn = Fn_ref. Requires the parameters of `speed_dependent_parameters(name)`.
     """
     p = ctx.p
-    dF = ctx.vars["U"] / math.sqrt(g * ctx.const["L"]) - fn_ref
-    return p[name] * (1.0 + p[name + "_fn1"] * dF + p[name + "_fn2"] * dF**2)
+    Fn = ctx.vars["U"] / math.sqrt(g * ctx.const["L"])
+    return p[name] * speed_factor(p[name + "_fn1"], p[name + "_fn2"], Fn, fn_ref)
+
+
+def speed_factor(fn1, fn2, Fn, fn_ref):
+    """The factor 1 + fn1 (Fn - Fn_ref) + fn2 (Fn - Fn_ref)^2 by which `speed_dependent`
+    multiplies a derivative at Froude number Fn (floats, numpy arrays or SX)."""
+    dF = Fn - fn_ref
+    return 1.0 + fn1 * dF + fn2 * dF**2
 
 
 # -- hull component ---------------------------------------------------------------------------

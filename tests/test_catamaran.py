@@ -417,6 +417,28 @@ def test_speed_dependent_yaw_damping_separates_the_zigzags(ship, trials):
     assert new > 1.2 * base
 
 
+def test_speed_dependence_flags_a_derivative_that_changes_sign(ship):
+    """The fit's physical check of a Froude polynomial over the speeds of the fitted runs: at
+    Y_v_fn1 = 4.7 (the fitted value) the 1000 rpm zig-zag (Fn 0.09-0.22 against Fn_ref 0.60)
+    takes Y_v through zero; at 1.0 it stays negative; speed-independent derivatives are not
+    listed."""
+    from ident.fit import speed_dependence
+
+    zz = "zigzag:30/30,n=5"
+    slow = {"rpm": "1000/1000"}
+    assert speed_dependence(ship, [simulate(ship, zz, conditions=slow)]) == {}
+    fn_ref = ship.const["Fn_ref"]
+    for fn1, flips in ((4.7, True), (1.0, False)):
+        mod = ship.with_params(Y_v_fn1=fn1)
+        rec = speed_dependence(mod, [simulate(mod, zz, conditions=slow)])["Y_v"]
+        lo, hi = rec["froude_range"]
+        assert 0.0 < lo < hi < fn_ref
+        # the factor is linear here: its ends are the range's ends
+        assert rec["factor_range"] == pytest.approx(
+            [1 + fn1 * (lo - fn_ref), 1 + fn1 * (hi - fn_ref)], rel=1e-12)
+        assert rec["sign_change"] is flips
+
+
 # -- the hull -------------------------------------------------------------------------------------
 
 def test_cross_flow_integrals():

@@ -82,3 +82,21 @@ def test_report_judges_the_goodness_of_fit(fit_dir, tmp_path):
     rec["chi2"] = 5.0 * rec["dof_effective"]  # as if the residuals were larger
     page = Path(write_report(rec, str(tmp_path / "bad"))).read_text()
     assert "acceptance at most 2: MISSED" in page and "model error" in page
+
+
+def test_report_says_when_a_speed_dependent_derivative_changes_sign(fit_dir, tmp_path):
+    """The verdict names a derivative whose Froude polynomial changes sign within the fitted
+    trials (fit.json verification.speed_dependence), and says nothing when none does."""
+    import json
+    from pathlib import Path
+
+    from ident.report import write_report
+
+    rec = json.loads((fit_dir / "fit.json").read_text())
+    page = Path(write_report(rec, str(tmp_path / "plain"))).read_text()
+    assert "Physically implausible" not in page
+    rec["verification"]["speed_dependence"] = {
+        "N_r": {"froude_range": [0.1, 0.4], "fn_ref": 0.6, "factor_range": [-0.5, 0.8],
+                "sign_change": True}}
+    page = Path(write_report(rec, str(tmp_path / "flip"))).read_text()
+    assert "Physically implausible: N_r change sign" in page

@@ -288,7 +288,16 @@ fit:
     first 1940 rpm overshoot the largest and the later ones, a few percent slower, less than
     half of it: the trials imply a yaw stability that changes more steeply with speed than
     these low-order forms can, or something the model lacks (running trim, the jets' inlet
-    at the changing speed).
+    at the changing speed). NOT PHYSICAL, and the fit's report says so: the fitted approach
+    at 1940 rpm is 8.1 m/s (15.7 kn; prior 22 +- 4), so the fitted runs span Froude numbers
+    0.09-0.43 while the polynomials are expanded about Fn_ref 0.60 (the assumed 22 kn); over
+    that range the speed factor of Y_v runs from -1.41 to 0.19 and that of N_r from -1.61 to
+    0.81: both derivatives change sign within the trials (N_v stays positive, 0.09-0.70).
+    The nine-parameter fit before had N_r and N_v changing sign the same way. With a
+    sign-keeping form, NAME exp(fn1 dFn + fn2 dFn^2) (tried by replacing
+    models.empirical.speed_dependent, same free set), the fit converges to chi2 51.3 on 10.8
+    dof (4.74 per dof), every factor positive: the data are reproduced as well as above only
+    with derivatives no hull has, so the 2.58 per dof is not a calibration to trust.
     Leave-one-out (`shipident study loo catamaran`, 3.3 min): all 6 refits converge (before
     3 of 5); 16 left-out values predicted, 4 beyond 3 sigma, all from the refit without the
     1000 rpm zig-zag, which predicts its overshoots 2-5 at 3.0-3.1 deg (16-18 measured, z 5.9
