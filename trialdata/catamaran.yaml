@@ -296,8 +296,11 @@ fit:
     The nine-parameter fit before had N_r and N_v changing sign the same way. With a
     sign-keeping form, NAME exp(fn1 dFn + fn2 dFn^2) (tried by replacing
     models.empirical.speed_dependent, same free set), the fit converges to chi2 51.3 on 10.8
-    dof (4.74 per dof), every factor positive: the data are reproduced as well as above only
-    with derivatives no hull has, so the 2.58 per dof is not a calibration to trust.
+    dof (4.74 per dof), every factor positive; with N_v_fn2 and Y_v_fn2 free as well, 39.4
+    on 10.7 (3.68 per dof), though there Y_v's factor falls to 4e-4 at Fn 0.09 (Y_v_fn2
+    -29 +- 19). The data are reproduced at 2.6 per dof only with derivatives no hull has,
+    so that is not a calibration to trust; a physical form of the speed dependence (one that
+    keeps sign and stays near the low-speed value) is the modelling step this needs.
     Leave-one-out (`shipident study loo catamaran`, 3.3 min): all 6 refits converge (before
     3 of 5); 16 left-out values predicted, 4 beyond 3 sigma, all from the refit without the
     1000 rpm zig-zag, which predicts its overshoots 2-5 at 3.0-3.1 deg (16-18 measured, z 5.9
