@@ -700,9 +700,20 @@ class _NLP:
         z0 = np.clip(np.asarray(w0, dtype=float), lo, hi)
         t0 = time.perf_counter()
         self.build_s = 0.0
-        res = least_squares(fun, z0, jac=lambda z: np.asarray(j_fun(z)), bounds=(lo, hi),
-                            method="trf", x_scale=1.0, ftol=1e-10, xtol=1e-10, gtol=1e-10,
-                            max_nfev=max_nfev)
+        def jac(z):
+            J = np.asarray(j_fun(z), dtype=float)
+            # a direction whose runs fail on both sides: no step along it from here
+            return np.where(np.isfinite(J), J, 0.0)
+
+        try:
+            res = least_squares(fun, z0, jac=jac, bounds=(lo, hi), method="trf", x_scale=1.0,
+                                ftol=1e-10, xtol=1e-10, gtol=1e-10, max_nfev=max_nfev)
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            return z0, {"method": "least_squares", "status": f"least_squares failed: {exc}",
+                        "ipopt_success": False, "iterations": count[0], "evaluations": count[0],
+                        "wall_s": time.perf_counter() - t0,
+                        "objective": float(np.sum(fun(z0) ** 2)), "converged": False,
+                        "ls_success": False}
         wall = time.perf_counter() - t0
         if not quiet:
             sys.stderr.write("\n")
