@@ -284,7 +284,11 @@ fit:
     determine), Y_v_fn1 and Y_v_fn2 (27.7, another local minimum), Y_v_fn1 with the bucket
     stroke time and the engine's time constant (23.2 on 9.4, 2.47; bucket 1.7 +- 0.7 s
     against the assumed 2.5); the bucket and engine times without Y_v_fn1 do not converge
-    (the polish finds no descent at decrement 0.11). No Froude polynomial tried makes the
+    (the polish finds no descent at decrement 0.11); X_vr as well (the turning drag, which
+    sets how fast the ship slows in a swing) changes nothing (24.64 on 9.53); m_x and J_z as
+    well give 19.2 on 9.6 (2.0 per dof) only by taking m_x to its bound 0 and J_z to 0.006
+    (prior 0.026 +- 0.010), with the first 1940 rpm overshoot still 8.9 deg: nuisance
+    freedom, not the missing physics. No Froude polynomial tried makes the
     first 1940 rpm overshoot the largest and the later ones, a few percent slower, less than
     half of it: the trials imply a yaw stability that changes more steeply with speed than
     these low-order forms can, or something the model lacks (running trim, the jets' inlet
