@@ -69,6 +69,12 @@ class FittedModel:
             C = C * np.outer(scale, scale)
         self.values, self.cov = fitted, C
         self.std = np.sqrt(np.clip(np.diag(self.cov), 0, None))
+        flipped = [n for n, d in rec.get("verification", {}).get("speed_dependence", {}).items()
+                   if d.get("sign_change")]
+        # every prediction carries it: the fitted model is not physical at the trials' speeds
+        self.warning = (f"the fit's {', '.join(flipped)} change sign within the Froude numbers "
+                        "of its trials (speed polynomials fitted beyond what they can stand "
+                        "for; see the fit's notes)") if flipped else None
 
     def _ship(self, theta, overrides=None):
         vals = dict(zip(self.free, map(float, theta)))
@@ -78,6 +84,8 @@ class FittedModel:
     def predict(self, manoeuvre, conditions=None, overrides=None, samples=None, seed=0):
         """{quantity: (value, std)} (lists for list quantities) and the nominal result."""
         nominal = simulate(self._ship(self.values, overrides), manoeuvre, conditions=conditions)
+        if self.warning:
+            nominal.notes.append(self.warning)
         m0 = nominal.metrics
         if samples:
             rng = np.random.default_rng(seed)

@@ -92,3 +92,23 @@ def test_fitted_parameters_carry_over_to_another_case_as_ratios():
     assert other.carried_over
     assert other.values[0] == pytest.approx(1.5 * p2[name].value, rel=1e-12)
     assert other.std[0] == pytest.approx(2e-3 * p2[name].value / p1[name].value, rel=1e-12)
+
+
+def test_prediction_carries_a_fits_sign_change_warning(fitted, tmp_path, capsys):
+    """A fit whose speed polynomial changes sign within its trials (fit.json
+    verification.speed_dependence) marks every prediction made with it; a fit without one
+    does not."""
+    _, out = fitted
+    capsys.readouterr()
+    assert main(["predict", str(out), "turn:25", "--json"]) == 0
+    assert not any("change sign" in n for n in json.loads(capsys.readouterr().out)["notes"])
+    rec = json.loads((out / "fit.json").read_text())
+    rec["verification"]["speed_dependence"] = {
+        "N_r": {"froude_range": [0.1, 0.2], "fn_ref": 0.14, "factor_range": [-0.2, 1.1],
+                "sign_change": True}}
+    flipped = tmp_path / "flipped"
+    flipped.mkdir()
+    (flipped / "fit.json").write_text(json.dumps(rec))
+    assert main(["predict", str(flipped), "turn:25", "--json"]) == 0
+    notes = json.loads(capsys.readouterr().out)["notes"]
+    assert any("N_r change sign within the Froude numbers" in n for n in notes)
