@@ -1,5 +1,8 @@
 """Maximum a-posteriori fit of model parameters to trial tables by multi-phase direct
-multiple shooting (ident.shooting) and IPOPT.
+multiple shooting (ident.shooting) and IPOPT. Trials listed as forward are fitted by forward
+simulation inside the same NLP (`_Forward`); when every trial is, the problem has no states
+and is solved as bounded least squares (`_NLP.solve_least_squares`). A reduced-space Newton
+polish (`_NLP.polish`) finishes or confirms convergence where the solver stopped short.
 
 Objective: sum over the fitted table values of ((measured - model) / sigma)^2 plus
 prior_weight * sum over free parameters of ((theta - prior mean) / prior std)^2. The free
@@ -17,7 +20,9 @@ IDENT_THRESHOLD moves the data by less than that many sigma per prior std: the d
 determine it, and the parameters with a large share in it are named.
 
 Verification: every trial is re-simulated with the forward simulator at the fitted values and
-compared with the NLP's boundary quantities; beyond the tolerance the fit is unverified.
+compared with the NLP's boundary quantities; beyond the tolerance the fit is unverified. The
+same runs give the Froude range over which speed-dependent derivatives are checked for a
+change of sign (`speed_dependence`).
 """
 
 import math
