@@ -297,7 +297,8 @@ fit:
     0.09-0.43 while the polynomials are expanded about Fn_ref 0.60 (the assumed 22 kn); over
     that range the speed factor of Y_v runs from -1.41 to 0.19 and that of N_r from -1.61 to
     0.81: both derivatives change sign within the trials (N_v stays positive, 0.09-0.70).
-    The nine-parameter fit before had N_r and N_v changing sign the same way. With a
+    The nine-parameter fit before had N_v and N_r reversed over the whole range (factors
+    -1.54..-0.19 and -3.6..-0.25 over its runs' Fn 0.095-0.364). With a
     sign-keeping form, NAME exp(fn1 dFn + fn2 dFn^2) (tried by replacing
     models.empirical.speed_dependent, same free set), the fit converges to chi2 51.3 on 10.8
     dof (4.74 per dof), every factor positive; with N_v_fn2 and Y_v_fn2 free as well, 39.4
