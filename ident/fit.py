@@ -1222,6 +1222,8 @@ def speed_dependence(ship, runs):
     from models.empirical import G, speed_factor
 
     fn_ref = ship.const.get("Fn_ref")
+    hulls = [getattr(c, "hull", c) for c in ship.components]
+    form = next((h.speed_form for h in hulls if hasattr(h, "speed_form")), "polynomial")
     names = [n[:-4] for n in ship.params.names if n.endswith("_fn1")
              and f"{n[:-4]}_fn2" in ship.params.names]
     coef = {n: (ship.params[f"{n}_fn1"].value, ship.params[f"{n}_fn2"].value) for n in names}
@@ -1239,8 +1241,8 @@ def speed_dependence(ship, runs):
     Fn = np.linspace(lo, hi, 201)
     out = {}
     for n, (a, b) in coef.items():
-        f = speed_factor(a, b, Fn, fn_ref)
-        out[n] = {"froude_range": [float(lo), float(hi)], "fn_ref": float(fn_ref),
+        f = speed_factor(a, b, Fn, fn_ref, form)
+        out[n] = {"froude_range": [float(lo), float(hi)], "fn_ref": float(fn_ref), "form": form,
                   "factor_range": [float(f.min()), float(f.max())],
                   "sign_change": bool(f.min() <= 0.0 < f.max() or f.max() <= 0.0)}
     return out

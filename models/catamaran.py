@@ -24,7 +24,8 @@ is assembled from the project's components, each with its own source:
   neither gives: the regressions of Yoshimura & Masumoto (2012, see YOSHIMURA) per demihull,
   summed (with the pooled m'_y). The linear derivatives Y_v, Y_r, N_v, N_r are functions of
   the Froude number (`models.empirical.speed_dependent`, nominal coefficients 0, reference Fn
-  at the assumed 22 kn), the seed's "amended as functions of speed", for a fit to adjust.
+  at the assumed 22 kn), the seed's "amended as functions of speed", for a fit to adjust; in
+  the exponential form (SPEED_FORM), so that a fit cannot reverse a derivative's sign.
   The hull is wrapped in `models.environment.ShallowWaterHull` (demihull B and Cb) so that
   `--depth` works; `depth_validity` flags depths and speeds outside the corrections' range.
 * propulsion: `CatamaranWaterjets` = `models.waterjet.Waterjets(2, helm=True)` (momentum-flux
@@ -88,7 +89,7 @@ import casadi as ca
 from ident.errors import UserError
 
 from . import empirical as E
-from .empirical import speed_dependent, speed_dependent_parameters
+from .empirical import SPEED_FORMS, speed_dependent, speed_dependent_parameters
 from .environment import (IsherwoodWind, ShallowWaterHull, WaveDrift, shallow_water_validity,
                           wave_parameters, wind_parameters)
 from .mmg import smoothing_widths
@@ -104,6 +105,12 @@ TRIAL_FILE = "trialdata/catamaran.yaml"
 
 #: Hull derivatives made functions of the Froude number (seed 000 Sec. 6).
 SPEED_DEPENDENT = ("Y_v", "Y_r", "N_v", "N_r")
+#: The form of their speed dependence (models.empirical.speed_factor): exponential, so that
+#: no derivative changes sign with speed. With the polynomial form the case-study fit
+#: (trialdata/catamaran.yaml) reached 2.58 chi2 per dof only with Y_v and N_r changing sign
+#: within the trials' Froude numbers, and its nine-parameter predecessor with N_v and N_r
+#: reversed over the whole range: derivatives no hull has.
+SPEED_FORM = "exponential"
 
 #: Bucket position (0 up, 1 down) at which a 'buckets down' phase of a stop ends. The bucket
 #: servo (rate-limited tanh servo of models.waterjet) approaches 1 exponentially, with time
@@ -339,13 +346,17 @@ class CatamaranHull(Component):
     u / sqrt(u^2 + U_eps^2) and |.| in the cross-flow integral is smoothed with width U_eps
     (models.mmg.smooth_abs), so the forces are finite and smooth at rest and going astern.
     `speed_dependent`: names among Y_v, Y_r, N_v, N_r made functions of the Froude number by
-    models.empirical.speed_dependent (reference fn_ref). Publishes X_H, Y_H, N_H, Fn and the
+    models.empirical.speed_dependent (reference fn_ref, `speed_form` "polynomial" or
+    "exponential"; the built-in catamaran uses SPEED_FORM). Publishes X_H, Y_H, N_H, Fn and the
     cross-flow parts Y_cf, N_cf.
     """
 
     name = "hull"
 
-    def __init__(self, hull_spacing, speed_dependent=(), fn_ref=None):
+    def __init__(self, hull_spacing, speed_dependent=(), fn_ref=None, speed_form="polynomial"):
+        if speed_form not in SPEED_FORMS:
+            raise ValueError(f"CatamaranHull: speed_form must be one of {SPEED_FORMS}")
+        self.speed_form = speed_form
         unknown = sorted(set(speed_dependent) - {"Y_v", "Y_r", "N_v", "N_r"})
         if unknown:
             raise ValueError(f"CatamaranHull: cannot make these speed dependent: {unknown}")
@@ -360,7 +371,7 @@ class CatamaranHull(Component):
 
     def _coef(self, ctx, name):
         if name in self.speed_dependent:
-            return speed_dependent(ctx, name, self.fn_ref)
+            return speed_dependent(ctx, name, self.fn_ref, form=self.speed_form)
         return ctx.p[name]
 
     def forces(self, ctx):
@@ -588,8 +599,9 @@ def depth_validity(ship, U, depth):
     return shallow_water_validity(U, depth, ship.const["d"], ship.L)
 
 
-def build_catamaran(name="catamaran", case=None):
-    """The seed 000 catamaran (see the module docstring). No cases."""
+def build_catamaran(name="catamaran", case=None, speed_form=SPEED_FORM):
+    """The seed 000 catamaran (see the module docstring). No cases. `speed_form`: the form of
+    the hull derivatives' speed dependence (models.empirical.speed_factor)."""
     from ident.trials import load_trialset  # the ident package imports models lazily
 
     if case is not None:
@@ -607,7 +619,8 @@ def build_catamaran(name="catamaran", case=None):
     const = {"L": g["L"], "d": g["d"], "rho": g["rho"], "mass": g["mass"], "Fn_ref": Fn_ref,
              **smoothing_widths(g["L"], particular("jet_nozzle_diameter_m"))}
     hull = ShallowWaterHull(CatamaranHull(g["sep"], speed_dependent=SPEED_DEPENDENT,
-                                          fn_ref=Fn_ref), B=g["b"], Cb=g["Cb"])
+                                          fn_ref=Fn_ref, speed_form=speed_form),
+                            B=g["b"], Cb=g["Cb"])
     components = [hull, CatamaranWaterjets(n_jets, helm=True),
                   IsherwoodWind(B=g["B"], L_oa=g["L_oa"]), WaveDrift(B=g["B"])]
     operation = WaterjetOperation(n_jets, particular("rpm_max_rpm"),

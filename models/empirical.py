@@ -37,6 +37,7 @@ arithmetic and casadi functions), so a fit may make particulars symbolic.
 import math
 
 import casadi as ca
+import numpy as np
 
 from .mmg import smooth_abs
 from .parameters import Parameter
@@ -284,10 +285,13 @@ def speed_dependent_parameters(name, bound=20.0):
     ]
 
 
-def speed_dependent(ctx, name, fn_ref, g=G):
+def speed_dependent(ctx, name, fn_ref, g=G, form="polynomial"):
     """The parameter NAME as a smooth function of the instantaneous Froude number (SX):
 
         NAME(Fn) = NAME (1 + NAME_fn1 (Fn - Fn_ref) + NAME_fn2 (Fn - Fn_ref)^2),
+
+    or, with form="exponential", NAME exp(NAME_fn1 (Fn - Fn_ref) + NAME_fn2 (Fn - Fn_ref)^2),
+    the same to first order about Fn_ref but never of the other sign (`speed_factor`),
 
     Fn = U / sqrt(g L) with U = ctx.vars["U"] (the regularised speed through the water, from
     models.ship.flow) and L = ctx.const["L"]. The form is relative (multiplicative), so NAME
@@ -297,14 +301,26 @@ def speed_dependent(ctx, name, fn_ref, g=G):
     """
     p = ctx.p
     Fn = ctx.vars["U"] / math.sqrt(g * ctx.const["L"])
-    return p[name] * speed_factor(p[name + "_fn1"], p[name + "_fn2"], Fn, fn_ref)
+    return p[name] * speed_factor(p[name + "_fn1"], p[name + "_fn2"], Fn, fn_ref, form)
 
 
-def speed_factor(fn1, fn2, Fn, fn_ref):
-    """The factor 1 + fn1 (Fn - Fn_ref) + fn2 (Fn - Fn_ref)^2 by which `speed_dependent`
-    multiplies a derivative at Froude number Fn (floats, numpy arrays or SX)."""
+#: The forms of `speed_factor`.
+SPEED_FORMS = ("polynomial", "exponential")
+
+
+def speed_factor(fn1, fn2, Fn, fn_ref, form="polynomial"):
+    """The factor by which `speed_dependent` multiplies a derivative at Froude number Fn
+    (floats, numpy arrays or SX): 1 + q for form "polynomial", exp(q) for "exponential",
+    q = fn1 (Fn - Fn_ref) + fn2 (Fn - Fn_ref)^2. The polynomial can change sign away from
+    Fn_ref (a fit to the seed 000 catamaran reversed N_v and N_r over the trials' speeds with
+    it); the exponential cannot."""
     dF = Fn - fn_ref
-    return 1.0 + fn1 * dF + fn2 * dF**2
+    q = fn1 * dF + fn2 * dF**2
+    if form == "polynomial":
+        return 1.0 + q
+    if form == "exponential":
+        return ca.exp(q) if isinstance(q, (ca.SX, ca.MX, ca.DM)) else np.exp(q)
+    raise ValueError(f"speed_factor: form must be one of {SPEED_FORMS}, got {form!r}")
 
 
 # -- hull component ---------------------------------------------------------------------------

@@ -26,7 +26,7 @@ from ident.trials import load_trialset
 from models import empirical as E
 from models.catamaran import (BUCKET_DOWN, BUILDERS, DC372_MMG, CatamaranHull,
                               CatamaranWaterjets, WaterjetOperation, build_catamaran,
-                              depth_validity, pooled, steady_engine_rpm)
+                              depth_validity, pooled, steady_engine_rpm, SPEED_FORM)
 from models.ship import ENV
 
 DEG = math.pi / 180
@@ -282,11 +282,13 @@ def test_shallow_water(ship, turn30):
 
 
 def test_speed_dependent_derivatives(ship):
-    """Y_v(Fn) = Y_v (1 + Y_v_fn1 (Fn - Fn_ref) + Y_v_fn2 (Fn - Fn_ref)^2): with Y_v_fn1 = 1 the
-    hull's sway force changes by exactly (Fn - Fn_ref) times its Y_v v' term, (rho/2) L d Y_v
-    v U (U the regularised speed, Fn = U / sqrt(g L)), nothing else; at the reference speed the
-    change is that small factor (1e-4 here, from v), at half the speed it is -0.3. 1e-9
-    relative: round-off of the force sums."""
+    """Y_v(Fn) = Y_v exp(Y_v_fn1 (Fn - Fn_ref) + Y_v_fn2 (Fn - Fn_ref)^2) (SPEED_FORM
+    exponential): with Y_v_fn1 = 1 the hull's sway force changes by exactly
+    (exp(Fn - Fn_ref) - 1) times its Y_v v' term, (rho/2) L d Y_v v U (U the regularised
+    speed, Fn = U / sqrt(g L)), nothing else; at the reference speed the change is that small
+    factor (1e-4 here, from v), at half the speed it is exp(-0.3) - 1. 1e-6 relative:
+    round-off of the force sums."""
+    assert SPEED_FORM == "exponential"
     mod = ship.with_params(Y_v_fn1=1.0)
     u = ship.controls(rpm_1=1940.0, rpm_2=1940.0)
     i = ship.state_names.index
@@ -297,9 +299,23 @@ def test_speed_dependent_derivatives(ship):
         x[i("v")] = 0.02 * U
         a, b = ship.aux_values(x, u), mod.aux_values(x, u)
         term = 0.5 * rho * L * d * Yv * x[i("v")] * a["U"]
-        assert b["Y_H"] - a["Y_H"] == pytest.approx(term * (a["Fn"] - fn_ref), rel=1e-6)
+        assert b["Y_H"] - a["Y_H"] == pytest.approx(term * (math.exp(a["Fn"] - fn_ref) - 1),
+                                                   rel=1e-6)
         assert b["X_H"] == a["X_H"] and b["N_H"] == a["N_H"]
     assert abs(a["Fn"] - fn_ref) > 0.25
+
+
+def test_speed_dependent_derivative_keeps_its_sign(ship):
+    """The exponential form cannot reverse a derivative, however large its coefficients: at
+    Y_v_fn1 = 20 (its bound) and N_r_fn2 = -200 over Fn 0-1.2 the factors stay positive
+    (polynomial: 1 - 12 and 1 - 72 at Fn = 0)."""
+    fn_ref = ship.const["Fn_ref"]
+    Fn = np.linspace(0.0, 1.2, 121)
+    for fn1, fn2 in ((20.0, 0.0), (0.0, -200.0), (-20.0, 200.0)):
+        assert np.all(E.speed_factor(fn1, fn2, Fn, fn_ref, "exponential") > 0)
+    assert E.speed_factor(20.0, 0.0, 0.0, fn_ref) < 0  # the polynomial does reverse
+    with pytest.raises(ValueError, match="form must be one of"):
+        E.speed_factor(1.0, 0.0, 0.3, fn_ref, "cubic")
 
 
 @pytest.mark.parametrize("state", [
@@ -402,41 +418,47 @@ def test_prior_fast_zigzag_overshoots_too_large_without_speed_dependence(trials)
 
 def test_speed_dependent_yaw_damping_separates_the_zigzags(ship, trials):
     """What the fit needs the structure for: N'_r growing with the Froude number
-    (N_r_fn1 = 2: at the 1000 rpm approach, Fn 0.31, N'_r is 0.42 of its value at the 1940 rpm
-    Fn_ref = 0.60) raises the 1000 rpm overshoots and leaves the 1940 rpm ones nearly as they
-    were, so the ratio slow/fast grows (prior 0.71)."""
+    (N_r_fn1 = 3, exponential form: at the 1000 rpm approach, Fn 0.31, N'_r is
+    exp(3 (0.31 - 0.60)) = 0.42 of its value at Fn_ref = 0.60) raises the 1000 rpm overshoots
+    (17.7 -> 25.3 deg) more than the 1940 rpm ones (24.8 -> 30.3, which slow to Fn 0.3 in the
+    zig-zag), so the ratio slow/fast grows from the prior's 0.71 (to 0.84)."""
     res = {t.id: r for t, r in trials}
 
     def ratio(fast, slow):
         return np.mean(slow.metrics["overshoot_deg"]) / np.mean(fast.metrics["overshoot_deg"])
 
     base = ratio(res["zigzag30_rpm1940"], res["zigzag30_rpm1000"])
-    mod = ship.with_params(N_r_fn1=2.0)
+    mod = ship.with_params(N_r_fn1=3.0)
     zz = "zigzag:30/30,n=5"
     new = ratio(simulate(mod, zz, conditions=RPM), simulate(mod, zz, conditions={"rpm": "1000"}))
-    assert new > 1.2 * base
+    assert new > 1.15 * base
 
 
 def test_speed_dependence_flags_a_derivative_that_changes_sign(ship):
     """The fit's physical check of a Froude polynomial over the speeds of the fitted runs: at
-    Y_v_fn1 = 4.7 (the fitted value) the 1000 rpm zig-zag (Fn 0.09-0.22 against Fn_ref 0.60)
-    takes Y_v through zero; at 1.0 it stays negative; speed-independent derivatives are not
-    listed."""
+    Y_v_fn1 = 4.7 (the value a polynomial-form fit reached) the 1000 rpm zig-zag (Fn 0.09-0.22
+    against Fn_ref 0.60) takes Y_v through zero; at 1.0 it stays negative; the built-in
+    exponential form never changes sign; speed-independent derivatives are not listed."""
     from ident.fit import speed_dependence
 
     zz = "zigzag:30/30,n=5"
     slow = {"rpm": "1000/1000"}
     assert speed_dependence(ship, [simulate(ship, zz, conditions=slow)]) == {}
     fn_ref = ship.const["Fn_ref"]
+    poly = build_catamaran(speed_form="polynomial")
     for fn1, flips in ((4.7, True), (1.0, False)):
-        mod = ship.with_params(Y_v_fn1=fn1)
+        mod = poly.with_params(Y_v_fn1=fn1)
         rec = speed_dependence(mod, [simulate(mod, zz, conditions=slow)])["Y_v"]
         lo, hi = rec["froude_range"]
-        assert 0.0 < lo < hi < fn_ref
+        assert 0.0 < lo < hi < fn_ref and rec["form"] == "polynomial"
         # the factor is linear here: its ends are the range's ends
         assert rec["factor_range"] == pytest.approx(
             [1 + fn1 * (lo - fn_ref), 1 + fn1 * (hi - fn_ref)], rel=1e-12)
         assert rec["sign_change"] is flips
+    mod = ship.with_params(Y_v_fn1=4.7)
+    rec = speed_dependence(mod, [simulate(mod, zz, conditions=slow)])["Y_v"]
+    assert rec["form"] == "exponential" and rec["sign_change"] is False
+    assert rec["factor_range"][0] > 0
 
 
 # -- the hull -------------------------------------------------------------------------------------
