@@ -24,9 +24,19 @@ from ident.simulate import simulate
 from ident.specs import parse_spec
 from ident.trials import load_trialset
 from models import empirical as E
-from models.catamaran import (BUCKET_DOWN, BUILDERS, DC372_MMG, CatamaranHull,
-                              CatamaranWaterjets, WaterjetOperation, build_catamaran,
-                              depth_validity, pooled, steady_engine_rpm, SPEED_FORM)
+from models.catamaran import (
+    BUCKET_DOWN,
+    BUILDERS,
+    DC372_MMG,
+    SPEED_FORM,
+    CatamaranHull,
+    CatamaranWaterjets,
+    WaterjetOperation,
+    build_catamaran,
+    depth_validity,
+    pooled,
+    steady_engine_rpm,
+)
 from models.ship import ENV
 
 DEG = math.pi / 180
