@@ -267,61 +267,62 @@ fit:
     30 % elsewhere, 0 +- 2 and 0 +- 20 on the Froude-number coefficients (a twentieth of their
     range). Every trial is fitted by forward simulation (`forward`): with no shooting states
     left the fit is a bounded least-squares problem in the parameters (scipy's
-    trust-region-reflective solver), which converges from the prior in about 20 iterations
-    and 30-45 s; the multiple-shooting NLP crawled for 3.5 min and, with the soft targets,
-    found no feasible point. The paper's simulated speed loss (40 %, sigma 25 %) and
+    trust-region-reflective solver), which converges from the prior (20 to 190 evaluations,
+    30 s to 4 min); the multiple-shooting NLP, with the soft targets, found no feasible
+    point. The paper's simulated speed loss (40 %, sigma 25 %) and
     acceleration time (50 s, sigma 30 %) are in the fit as soft targets (`soft`).
-    Status 2026-12-17 (session 4): chi2 24.6 on 9.55 effective dof, 2.58 per dof against
-    the target of 2 (MISSED), largest |z| 2.17 (no residual beyond 3 sigma: met). The misfit
-    is still the shape of the 1940 rpm zig-zag: 13, 5, 5, 7, 6 deg measured, 8.7 then
-    8.6-8.7 fitted (1000 rpm: 11, 17, 17, 18, 16 against 9.1, 16.1, 17.1, 17.4, 17.4); turns
-    91.1 m (90) and 291 m (288); stop 61.7 m / 15.7 s (54 m / 14 s); speed loss 57.5 %
-    (40, z -1.75) and acceleration 27 s (50, z +1.5). Y_v_fn1 = 4.7 +- 0.8 (2.4 prior std
-    from 0) is what the data add: with the nine parameters before it (no Froude dependence
-    of Y_v) chi2 was 39.7 on 10.7 dof (3.7 per dof; 37.8 on 8.75 without the soft targets).
-    Tried and not kept: N_v_fn2 as well (chi2 41.0, a worse local minimum), N_v_fn2, Y_r_fn1
-    and Y_v_fn1 (23.2 on 9.33, 2.48 per dof, two more parameters the data do not
-    determine), Y_v_fn1 and Y_v_fn2 (27.7, another local minimum), Y_v_fn1 with the bucket
-    stroke time and the engine's time constant (23.2 on 9.4, 2.47; bucket 1.7 +- 0.7 s
-    against the assumed 2.5); the bucket and engine times without Y_v_fn1 do not converge
-    (the polish finds no descent at decrement 0.11); X_vr as well (the turning drag, which
-    sets how fast the ship slows in a swing) changes nothing (24.64 on 9.53); m_x and J_z as
-    well give 19.2 on 9.6 (2.0 per dof) only by taking m_x to its bound 0 and J_z to 0.006
-    (prior 0.026 +- 0.010), with the first 1940 rpm overshoot still 8.9 deg: nuisance
-    freedom, not the missing physics. No Froude polynomial tried makes the
-    first 1940 rpm overshoot the largest and the later ones, a few percent slower, less than
-    half of it: the trials imply a yaw stability that changes more steeply with speed than
-    these low-order forms can, or something the model lacks (running trim, the jets' inlet
-    at the changing speed). NOT PHYSICAL, and the fit's report says so: the fitted approach
-    at 1940 rpm is 8.1 m/s (15.7 kn; prior 22 +- 4), so the fitted runs span Froude numbers
-    0.09-0.43 while the polynomials are expanded about Fn_ref 0.60 (the assumed 22 kn); over
-    that range the speed factor of Y_v runs from -1.41 to 0.19 and that of N_r from -1.61 to
-    0.81: both derivatives change sign within the trials (N_v stays positive, 0.09-0.70).
-    The nine-parameter fit before had N_v and N_r reversed over the whole range (factors
-    -1.54..-0.19 and -3.6..-0.25 over its runs' Fn 0.095-0.364). With a
-    sign-keeping form, NAME exp(fn1 dFn + fn2 dFn^2) (tried by replacing
-    models.empirical.speed_dependent, same free set), the fit converges to chi2 51.3 on 10.8
-    dof (4.74 per dof), every factor positive; with N_v_fn2 and Y_v_fn2 free as well, 39.4
-    on 10.7 (3.68 per dof), though there Y_v's factor falls to 4e-4 at Fn 0.09 (Y_v_fn2
-    -29 +- 19). The data are reproduced at 2.6 per dof only with derivatives no hull has,
-    so that is not a calibration to trust; a physical form of the speed dependence (one that
-    keeps sign and stays near the low-speed value) is the modelling step this needs.
-    Leave-one-out (`shipident study loo catamaran`, 3.3 min): all 6 refits converge (before
-    3 of 5); 16 left-out values predicted, 4 beyond 3 sigma, all from the refit without the
-    1000 rpm zig-zag, which predicts its overshoots 2-5 at 3.0-3.1 deg (16-18 measured, z 5.9
-    to 6.9): the Froude polynomials, fitted at the 1940 rpm speeds only, extrapolate to a
-    far too stable ship at 1000 rpm. Without the 1940 rpm zig-zag its overshoots come out at
-    17.3-17.5 deg (z -0.8 to -2.7); without the 30 deg turn its diameter at 84 m (90, z 0.12);
-    without the differential-thrust turn 872 +- 344 m (288, z -1.7); without the stop 75.5 m
-    and 25.8 s (z -2.0, -1.8); without the acceleration 26.7 s (50, z 1.5).
+    Status 2026-12-17 (session 4), the hull's speed dependence in the exponential form
+    (models.catamaran.SPEED_FORM: NAME exp(fn1 dFn + fn2 dFn^2), which cannot change sign):
+    converges (about 190 least-squares evaluations, 2-4 min); chi2 51.3 on 10.8 effective
+    dof, 4.75 per dof against the target of 2 (MISSED), largest |z| 3.16 (two residuals
+    beyond 3 sigma: MISSED). The misfit is the shape of the 1940 rpm zig-zag: 13, 5, 5, 7, 6
+    deg measured, 8.8 then 11.1-11.4 fitted (1000 rpm: 11, 17, 17, 18, 16 against 14.8 then
+    15.3-15.4); turns 93.6 m (90) and 306 m (288); stop 61.4 m / 15.8 s (54 m / 14 s);
+    speed loss 48.6 % (40, soft) and acceleration 27 s (50, soft). The fitted 1940 rpm
+    approach is 8.1 m/s (15.7 kn; prior 22 +- 4), the fitted runs span Fn 0.09-0.43 against
+    Fn_ref 0.60 (the assumed 22 kn). Y_v's factor exp(4.79 dFn) falls to 0.09 at Fn 0.09:
+    the data would have almost no sway damping at low speed, a magnitude no hull has either,
+    and the identifiability summary names Y_v_fn1, N_r_fn1, N_v and the slew rate as not
+    determined by the data. No speed law tried makes the first 1940 rpm overshoot the
+    largest: in the fitted model the yaw rate at every execute is the same (3.8-3.9 deg/s)
+    although the ship has slowed from 6.4 to 4.6 m/s, because the jets' thrust rises as the
+    ship slows; the trials' 13 then 5 deg need the first swing's yaw rate about twice the
+    later ones'. What the model lacks for it (running trim, the jets at changing speed) is
+    open.
+    The polynomial form (build_catamaran(speed_form="polynomial"), NAME (1 + fn1 dFn + fn2
+    dFn^2)) fits the same data to chi2 24.6 on 9.55 (2.58 per dof, largest |z| 2.17), but
+    NOT PHYSICALLY, as the fit's report then says: over the trials' Fn 0.09-0.43 Y_v's factor
+    runs from -1.41 to 0.19 and N_r's from -1.61 to 0.81 (both change sign); without
+    Y_v_fn1 (39.7 on 10.7, 3.7 per dof, soft targets in; 37.8 on 8.75 in session 3 without
+    them) N_v's and N_r's factors were -1.54..-0.19 and -3.6..-0.25: both reversed over the
+    whole range. Variants tried in the polynomial form, none physical either: N_v_fn2
+    (chi2 41.0, a worse local minimum); N_v_fn2, Y_r_fn1, Y_v_fn1 (23.2 on 9.33); Y_v_fn1,
+    Y_v_fn2 (27.7); Y_v_fn1 with the bucket stroke time and the engine's time constant
+    (23.2 on 9.4; bucket 1.7 +- 0.7 s against the assumed 2.5); the bucket and engine times
+    without Y_v_fn1 do not converge (the polish finds no descent at decrement 0.11); X_vr
+    changes nothing (24.64); m_x and J_z give 19.2 on 9.6 (2.0 per dof) only by taking m_x
+    to its bound 0 and J_z to 0.006 (prior 0.026 +- 0.010): nuisance freedom. In the
+    exponential form with N_v_fn2 and Y_v_fn2 free as well: 39.4 on 10.7 (3.68 per dof), but
+    Y_v's factor falls to 4e-4 at Fn 0.09 (Y_v_fn2 -29 +- 19).
+    Leave-one-out (`shipident study loo catamaran`, 9.6 min on a loaded machine): all 6
+    refits converge (session 3, multiple shooting, nine parameters: 3 of 5); 16 left-out
+    values predicted, 8 beyond 3 sigma: without the 1000 rpm zig-zag its overshoots 2-5 come
+    out at 3.1 deg (16-18 measured, z 5.8 to 6.7: the speed laws fitted at 1940 rpm speeds
+    extrapolate to a far too stable ship at 1000 rpm); without the 1940 rpm zig-zag 21.6-22.1
+    deg (5-13, z -1.4 to -3.2); without the 30 deg turn 161 m (90, z -5.0); without the
+    differential-thrust turn 1310 +- 313 m (288, z -3.3); without the stop 74.8 m and 27.5 s
+    (z -1.9); without the acceleration 27.0 s (50, z 1.5). Each trial type carries parameters
+    the others do not determine.
     Particulars +-10 % (`shipident study particulars catamaran --vary Lpp_m,displacement_t`,
-    5.8 min): all 4 refits converge (before 3 of 4); every fitted value moves by at most 1
-    nominal std (largest: jet_eta_rev -0.97 std for length, the jets' flow 0.65, Y_v_fn1
-    0.56), chi2 32.7 / 23.3 for length -/+10 % and 23.8 / 27.0 for displacement, against
-    24.6: the assumed particulars matter less than the data's uncertainty.
-    Before (session 3, nine parameters without Y_v_fn1, multiple shooting, no soft targets):
-    chi2 37.8 on 8.75 dof; leave-one-out 3 of 5 refits, 6 of 7 left-out values beyond 3
-    sigma; particulars 3 of 4 refits.
+    30 min on a loaded machine): 3 of 4 refits converge; length -10 % does not (the least
+    squares reach their 200-evaluation limit, the polish finds no descent at decrement 2,
+    from the prior and from the nominal fit's values). Length +10 %: every fitted value
+    within 0.9 nominal std (jet_eta_rev -0.88, N_v -34 % = -0.52 std, the jets' flow 0.46);
+    displacement -/+10 %: every value within 0.4 std (the jets' flow -3.4 / +3.9 %; +10 %
+    converges only from the nominal fit's values, from the prior the least squares reach
+    their limit); chi2
+    54.6 (length +10 %), 53.0 / 51.6 (displacement) against 51.3. In the polynomial form all
+    4 converged, every value within 1 nominal std.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, Y_v_fn1, C_cf, jet_slew_rate, jet_flow_coef,
          jet_eta_rev]
   forward: [zigzag30_rpm1940, zigzag30_rpm1000, turn30_rpm1940, turn0_rpm1940_600, stop_rpm1940,
