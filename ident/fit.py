@@ -672,7 +672,8 @@ class _NLP:
             sys.stderr.write("\n")
         st = solver.stats()
         return np.asarray(sol["x"]).ravel(), {
-            "method": "ipopt", "status": st.get("return_status"), "ipopt_success": bool(st.get("success")),
+            "method": "ipopt", "status": st.get("return_status"),
+            "ipopt_success": bool(st.get("success")),
             "iterations": int(st.get("iter_count", cb.iter)), "wall_s": wall,
             "objective": float(sol["f"]), "converged": bool(st.get("success"))}
 
@@ -705,6 +706,7 @@ class _NLP:
         z0 = np.clip(np.asarray(w0, dtype=float), lo, hi)
         t0 = time.perf_counter()
         self.build_s = 0.0
+
         def jac(z):
             J = np.asarray(j_fun(z), dtype=float)
             # a direction whose runs fail on both sides: no step along it from here
@@ -717,17 +719,15 @@ class _NLP:
             return z0, {"method": "least_squares", "status": f"least_squares failed: {exc}",
                         "ipopt_success": False, "iterations": count[0], "evaluations": count[0],
                         "wall_s": time.perf_counter() - t0,
-                        "objective": float(np.sum(fun(z0) ** 2)), "converged": False,
-                        "ls_success": False}
+                        "objective": float(np.sum(fun(z0) ** 2)), "converged": False}
         wall = time.perf_counter() - t0
         if not quiet:
             sys.stderr.write("\n")
-        ok = bool(res.success) and bool(np.all(np.isfinite(res.fun)))
         return np.asarray(res.x, dtype=float), {
             "method": "least_squares", "status": f"least_squares: {res.message}",
             "ipopt_success": False, "iterations": int(res.njev or res.nfev),
             "evaluations": int(res.nfev), "wall_s": wall,
-            "objective": float(res.fun @ res.fun), "converged": False, "ls_success": ok}
+            "objective": float(res.fun @ res.fun), "converged": False}
 
     def polish(self, w, ipopt, quiet=True, max_steps=None):
         """A reduced-space Newton polish after IPOPT stopped short: (w, solver record).
@@ -1147,15 +1147,15 @@ def _result(ts, ship, case, nlp, w, solver, data, priors, start_info, notes):
     chi2 = float(np.sum(r[:nd] ** 2))
     fitted = {n: float(v) for n, v in zip(free, theta)}
     verification = verify(ship, nlp, fitted, data, model)
-    for n, rec in verification["speed_dependence"].items():
-        if rec["sign_change"]:
-            notes.append(
-                f"{n} changes sign within the fitted trials' Froude numbers "
-                f"{rec['froude_range'][0]:.3f}-{rec['froude_range'][1]:.3f}: its speed factor "
-                f"1 + {n}_fn1 dFn + {n}_fn2 dFn^2 (about Fn_ref {rec['fn_ref']:.3f}) runs from "
-                f"{rec['factor_range'][0]:.2f} to {rec['factor_range'][1]:.2f}; a hull "
-                "derivative that flips sign with speed is not physical, so the fit uses the "
-                "polynomial beyond what it can stand for")
+    for n in sign_changes(verification):
+        rec = verification["speed_dependence"][n]
+        notes.append(
+            f"{n} changes sign within the fitted trials' Froude numbers "
+            f"{rec['froude_range'][0]:.3f}-{rec['froude_range'][1]:.3f}: its speed factor "
+            f"1 + {n}_fn1 dFn + {n}_fn2 dFn^2 (about Fn_ref {rec['fn_ref']:.3f}) runs from "
+            f"{rec['factor_range'][0]:.2f} to {rec['factor_range'][1]:.2f}; a hull "
+            "derivative that flips sign with speed is not physical, so the fit uses the "
+            "polynomial beyond what it can stand for")
     parameters = {}
     for k, n in enumerate(free):
         par = ship.params[n]
@@ -1210,6 +1210,13 @@ def verify(ship, nlp, fitted, data, model):
     return {"max_rel_diff": worst, "tolerance": {"rel": VERIFY_REL, "sigma": VERIFY_SIGMA},
             "ok": ok, "compared": rows,
             "speed_dependence": speed_dependence(fitted_ship, runs)}
+
+
+def sign_changes(verification):
+    """Names of the derivatives that a fit's verification record (fit.json, `speed_dependence`)
+    finds changing sign within its trials."""
+    return [n for n, d in (verification or {}).get("speed_dependence", {}).items()
+            if d.get("sign_change")]
 
 
 def speed_dependence(ship, runs):

@@ -9,6 +9,7 @@ import os
 import numpy as np
 
 from .errors import ShipidentError, UserError
+from .fit import sign_changes
 from .simulate import simulate
 
 FD_STEP = 1e-3  # central-difference step, in units of each parameter's posterior std
@@ -69,8 +70,7 @@ class FittedModel:
             C = C * np.outer(scale, scale)
         self.values, self.cov = fitted, C
         self.std = np.sqrt(np.clip(np.diag(self.cov), 0, None))
-        flipped = [n for n, d in rec.get("verification", {}).get("speed_dependence", {}).items()
-                   if d.get("sign_change")]
+        flipped = sign_changes(rec.get("verification"))
         # every prediction carries it: the fitted model is not physical at the trials' speeds
         self.warning = (f"the fit's {', '.join(flipped)} change sign within the Froude numbers "
                         "of its trials (speed polynomials fitted beyond what they can stand "

@@ -96,8 +96,9 @@ def write_report(rec, out_dir):
                + _esc(f"solver status {solver.get('status')}, verification "
                       f"{'ok' if verification.get('ok') else 'failed'}")
                + ". Do not use its values for predictions.</p>")
-    flipped = [n for n, d in verification.get("speed_dependence", {}).items()
-               if d.get("sign_change")]
+    from .fit import sign_changes
+
+    flipped = sign_changes(verification)
     if flipped:
         verdict += ("<p class='bad'>"
                     + _esc("Physically implausible: " + ", ".join(flipped) + " change sign "

@@ -21,8 +21,8 @@ taken from public transcriptions that agree with each other, named below):
 * `ittc57_cf`, `ittc_resistance`, `wetted_surface_mumford`: ITTC 1957 model-ship correlation
   line with a form factor (ITTC Recommended Procedure 7.5-02-02-01, resistance test; the
   (1 + k) C_F + C_R decomposition), for resistance priors.
-* `speed_dependent`, `speed_dependent_parameters`, `speed_factor`: a derivative as a smooth function of the
-  instantaneous Froude number (seed 000: "hydrodynamic derivatives ... amended in term of the
+* `speed_dependent`, `speed_dependent_parameters`, `speed_factor`: a derivative as a smooth
+  function of the instantaneous Froude number (seed 000: "hydrodynamic derivatives ... amended in term of the
   speed", Sec. 6).
 * `KijimaHull`: a hull Component in Kijima's own form, with optional speed dependence.
 

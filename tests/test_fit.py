@@ -327,6 +327,8 @@ def test_approach_speed_prior_on_a_forward_trial():
     trial = next(t for t in ts.trials if t.id == tid)
     s = load_ship("catamaran").with_params(**res.values())
     u0 = F.simulate(s, trial.spec, conditions=trial.conditions).u0
+    # 0.2 kn = 4 prior std: the zig-zag's overshoots pull on the flow too, but weakly (2 deg
+    # sigma); without the prior row the approach stays near the built-in 22 kn
     assert u0 == pytest.approx(15 * 1852 / 3600, abs=0.2 * 1852 / 3600)
 
 
