@@ -407,6 +407,36 @@ class _ForwardJacobian(ca.Callback):
         return [ca.DM(self.forward.jacobian(np.asarray(arg[0]).ravel()))]
 
 
+def _abs_eig(lam):
+    """|eigenvalues| floored at 1e-8 of the largest: the Newton step of an indefinite or
+    singular Hessian made a descent direction (Gill, Murray & Wright 1981, sec. 4.4.2)."""
+    return np.maximum(np.abs(lam), 1e-8 * max(1.0, np.abs(lam).max()))
+
+
+def _bounded_newton_step(H, g, z, lo, hi, dz):
+    """The Newton step dz = -H^-1 g made to respect lo <= z + dz <= hi by an active set:
+    every component the full step would carry beyond a bound is moved onto that bound and
+    the step of the others re-solved with it fixed there, until no free component leaves
+    the box (projected Newton, Bertsekas 1982, SIAM J. Control Optim. 20:221-246). Without
+    it the line search shortens the whole step to the first bound, a parameter heading for
+    its bound only halves its distance each step, and the polish crawls (the catamaran with
+    its added masses free: ten steps, step lengths 5e-3 down to 1e-5)."""
+    free = np.ones(len(z), dtype=bool)
+    dz = np.asarray(dz, dtype=float).copy()
+    for _ in range(len(z)):
+        out = free & ((z + dz < lo) | (z + dz > hi))
+        if not out.any():
+            break
+        free &= ~out
+        dz[out] = np.clip(z + dz, lo, hi)[out] - z[out]
+        fi, ci = np.flatnonzero(free), np.flatnonzero(~free)
+        if fi.size:
+            lam, V = np.linalg.eigh(H[np.ix_(fi, fi)])
+            rhs = g[fi] + H[np.ix_(fi, ci)] @ dz[ci]
+            dz[fi] = -(V @ ((V.T @ rhs) / _abs_eig(lam)))
+    return dz
+
+
 class _NLP:
     """The multiple-shooting NLP of several trials sharing one ship's parameters (and, for
     trials listed as forward, their values by single shooting: `_Forward`)."""
@@ -820,9 +850,8 @@ class _NLP:
             H = 0.5 * (H + H.T)
             lam, V = np.linalg.eigh(H)
             pd = bool(lam.min() > -asym) if self.forward_trials else bool(lam.min() > 0)
-            lam_m = np.maximum(np.abs(lam), 1e-8 * max(1.0, np.abs(lam).max()))
             gf = g[k_free]
-            dz_f = -(V @ ((V.T @ gf) / lam_m))
+            dz_f = -(V @ ((V.T @ gf) / _abs_eig(lam)))
             decrement = float(-gf @ dz_f)
             rec["decrement"] = decrement
             rec["hessian_min_eig"] = float(lam.min())
@@ -831,7 +860,7 @@ class _NLP:
                 return done(True, f"converged in {step} steps: objective {f:.8g}, Newton "
                             f"decrement {decrement:.2g}", step)
             dz = np.zeros_like(z)
-            dz[k_free] = dz_f
+            dz[k_free] = _bounded_newton_step(H, gf, z[k_free], lo[k_free], hi[k_free], dz_f)
             with np.errstate(divide="ignore", invalid="ignore"):
                 room = np.where(dz > 0, (hi - z) / dz, np.where(dz < 0, (lo - z) / dz, np.inf))
             a = min(1.0, float(np.min(room)) if room.size else 1.0)

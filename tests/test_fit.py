@@ -269,6 +269,28 @@ def test_polish_finishes_a_fit_ipopt_stopped_short(twin_file, monkeypatch):
     assert res.chi2 == pytest.approx(ref.chi2, rel=1e-3, abs=1e-6)
 
 
+def test_bounded_newton_step_is_the_box_constrained_minimum_of_the_quadratic():
+    """The polish's step on a quadratic model 0.5 dz H dz + g dz in a box: inside the box it
+    is the Newton step; where that step leaves the box the result is the box-constrained
+    minimiser (found here by L-BFGS-B), the blocked parameter on its bound."""
+    from scipy.optimize import minimize
+
+    H = np.array([[2.0, 0.8, 0.1], [0.8, 1.0, 0.2], [0.1, 0.2, 3.0]])
+    z, lo, hi = np.array([1.0, 1.0, 1.0]), np.zeros(3), np.full(3, 10.0)
+    for g in (np.array([0.5, -0.2, 0.3]), np.array([5.0, -1.0, 0.6]),
+              np.array([-30.0, 1.0, 9.0])):
+        newton = -np.linalg.solve(H, g)
+        dz = F._bounded_newton_step(H, g, z, lo, hi, newton)
+        ref = minimize(lambda d: 0.5 * d @ H @ d + g @ d, np.zeros(3), jac=lambda d: H @ d + g,
+                       bounds=list(zip(lo - z, hi - z)), method="L-BFGS-B",
+                       options={"ftol": 1e-14, "gtol": 1e-12}).x
+        assert np.all(z + dz >= lo - 1e-12) and np.all(z + dz <= hi + 1e-12)
+        assert dz == pytest.approx(ref, abs=1e-6)
+        if np.all((z + newton >= lo) & (z + newton <= hi)):
+            assert dz == pytest.approx(newton, abs=1e-12)
+    assert np.any((z + newton < lo) | (z + newton > hi))  # the last case does leave the box
+
+
 def test_forward_trial_fits_like_multiple_shooting(twin_file):
     """A trial fitted by forward simulation (single shooting, central differences) gives the
     multiple-shooting fit's values: the same MAP problem by another transcription."""
