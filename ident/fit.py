@@ -309,6 +309,11 @@ class _Forward(ca.Callback):
         self.ship, self.trial, self.free, self.rows = ship, trial, list(free), list(rows)
         self.mean, self.std = np.asarray(mean), np.asarray(std)
         self.lo, self.hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+        # the parameters' own bounds: z on a bound maps onto it only to within rounding, and
+        # a value 1e-18 beyond (an added mass of -1e-18) is refused as not a ship
+        bound = [(ship.params[n].lo, ship.params[n].hi) for n in self.free]
+        self.theta_lo = np.array([-np.inf if a is None else a for a, _ in bound], dtype=float)
+        self.theta_hi = np.array([np.inf if b is None else b for _, b in bound], dtype=float)
         self.cache = {}
         self.jac = None  # the Jacobian callback must outlive the graph that calls it
         self.construct(name, {})
@@ -332,7 +337,8 @@ class _Forward(ca.Callback):
             return self.cache[key]
         out = np.full(len(self.rows), np.nan)
         try:
-            theta = self.mean + self.std * np.asarray(key)
+            theta = np.clip(self.mean + self.std * np.asarray(key), self.theta_lo,
+                            self.theta_hi)
             s = self.ship.with_params(**dict(zip(self.free, theta)))
             res = simulate(s, self.trial.spec, conditions=self.trial.conditions)
             # the steady approach speed (m/s) is a row too where it has a prior

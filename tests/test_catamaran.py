@@ -410,17 +410,29 @@ def test_prior_turns_stop_and_slow_zigzag_within_a_factor_two(trials):
         assert 0.5 < ratio < 2.0, (key, ratio)
 
 
-def test_prior_fast_zigzag_overshoots_too_large_without_speed_dependence(trials):
+def test_prior_fast_zigzag_overshoots_too_large_without_speed_dependence(ship, trials):
     """A documented shortfall, kept visible: with speed-independent derivatives every force
     scales with rpm^2 (jets, hull), so the two zig-zags differ only through the nozzle slew
     rate, fixed in deg/s, which makes the 1940 rpm overshoots the LARGER ones (measured prior:
     24.8 deg at 1940 rpm, 17.7 at 1000), while the trials have 13, 5, 5, 7, 6 against 11-18.
     The prior's first 1940 rpm overshoot lies within a factor 2 (1.9), the later ones 3.5-5
-    times the trial's."""
+    times the trial's. That this is physics and not a bug: with a nozzle twenty times faster
+    (5 rad/s, 0.05 s) the two zig-zags are Froude-similar, their approach speeds in the rpm
+    ratio (11.32 and 5.83 m/s) and their overshoots equal to 4 % (10.6-10.9 and 10.1-10.5
+    deg), so no speed-independent hull and no slew rate can make the 1940 rpm overshoots the
+    smaller ones: the trials need derivatives that change with speed (seed 000: 'amended in
+    term of the speed')."""
     res = {t.id: r for t, r in trials}
     fast = res["zigzag30_rpm1940"].metrics["overshoot_deg"]
     slow = res["zigzag30_rpm1000"].metrics["overshoot_deg"]
     assert all(f > s for f, s in zip(fast, slow))
+    quick = ship.with_params(jet_slew_rate=5.0, jet_tau=0.05)
+    runs = [simulate(quick, "zigzag:30/30,n=5", conditions={"rpm": rpm})
+            for rpm in ("1940/1940", "1000/1000")]
+    assert runs[0].u0 / runs[1].u0 == pytest.approx(1940 / 1000, rel=0.03)
+    for f, s in zip(*(r.metrics["overshoot_deg"] for r in runs)):
+        assert f == pytest.approx(s, rel=0.06)
+        assert f < 0.5 * min(fast)  # the slew rate is what made the prior's 1940 ones large
     ratios = _ratios(trials)
     assert 0.5 < ratios[("zigzag30_rpm1940", "overshoot_deg", 1)] < 2.0
     assert all(2.0 < ratios[("zigzag30_rpm1940", "overshoot_deg", i)] < 6.0 for i in (2, 3, 4, 5))

@@ -337,6 +337,24 @@ def test_forward_jacobian_is_one_sided_at_a_bound(ship, twin_file):
     assert capped.jacobian(z)[0, 0] == pytest.approx(free_cb.jacobian(z)[0, 0], rel=0.01)
 
 
+def test_forward_run_on_a_lower_bound_of_zero(ship, twin_file):
+    """z on a parameter's bound maps onto it only to within rounding: m_y's bound 0 came out
+    as -1.1e-16 (with_params refuses it) and the run at the bound returned NaN, so the polish
+    could not put an added mass on its bound. The forward run clips to the parameter's own
+    bounds."""
+    ts = load_trialset(twin_file)
+    trial = next(t for t in ts.trials if t.id == "turn_35_1")
+    mean, std = 0.7948328959025827, 0.1364055597730084
+    lo = (0.0 - mean) / std
+    assert mean + std * lo < 0.0  # the rounding this is about
+    cb = F._Forward("fw_bound", ship, trial, ["m_y"], [mean], [std],
+                    [("tactical_diameter_m", None)], [lo], [np.inf])
+    at_bound = cb.values(np.array([lo]))[0]
+    assert np.isfinite(at_bound)
+    res = F.simulate(ship.with_params(m_y=0.0), trial.spec, conditions=trial.conditions)
+    assert at_bound == pytest.approx(res.metrics["tactical_diameter_m"], rel=1e-12)
+
+
 def test_approach_speed_prior_on_a_forward_trial():
     """fit.priors u0:TRIAL on a forward-simulated trial acts on its simulated approach speed:
     a tight prior at 15 kn makes the jets' flow per rpm give 15 kn at 1940 rpm (the built-in
