@@ -2,7 +2,7 @@
 its fit.free and priors, the approach-speed prior included) fitted by
 
 * the default since 2026-12-17: every trial forward-simulated, so the fit is a bounded
-  least-squares problem in the parameters alone (scipy's trust-region-reflective solver, then
+  least-squares problem in the parameters alone (scipy's least_squares, dogbox, then
   the reduced-space Newton polish's convergence test);
 * the baseline: multi-phase direct multiple shooting with IPOPT (and the same polish), as the
   file was fitted before.

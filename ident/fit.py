@@ -716,8 +716,13 @@ class _NLP:
     def solve_least_squares(self, w0, quiet=False, max_nfev=200):
         """The fit when every trial is forward-simulated (no states, no constraints): a
         bounded nonlinear least-squares problem in the whitened parameters alone, solved by
-        scipy's trust-region-reflective method (Branch, Coleman & Li 1999) with the forward
-        trials' finite-difference Jacobian. IPOPT's interior point, on the same problem,
+        scipy's dogleg method in a rectangular trust region ('dogbox', Voglis & Lagaris 2004),
+        which holds a parameter that reaches its bound there as an active constraint, with the
+        forward trials' finite-difference Jacobian. The trust-region-reflective method ('trf')
+        reached the same optimum of the catamaran's 13-parameter fit (objective 60.65205 both,
+        every value within 1e-4 relative) in 189 iterations and 212 s against 75 and 79 s: its
+        scaling by the distance to the bounds made it creep (1e-4 per iteration) while the
+        added yaw inertia approached its bound 0. IPOPT's interior point, on the same problem,
         reached the optimum's objective to 1e-4 in 30 iterations and then stalled for
         hundreds at a parameter on its bound: its dual-infeasibility test cannot be met with
         differenced derivatives. Returns (w, solver record) as `solve`; the polish decides
@@ -749,8 +754,8 @@ class _NLP:
             return np.where(np.isfinite(J), J, 0.0)
 
         try:
-            res = least_squares(fun, z0, jac=jac, bounds=(lo, hi), method="trf", x_scale=1.0,
-                                ftol=1e-10, xtol=1e-10, gtol=1e-10, max_nfev=max_nfev)
+            res = least_squares(fun, z0, jac=jac, bounds=(lo, hi), method="dogbox",
+                                x_scale=1.0, ftol=1e-10, xtol=1e-10, gtol=1e-10, max_nfev=max_nfev)
         except (ValueError, np.linalg.LinAlgError) as exc:
             return z0, {"method": "least_squares", "status": f"least_squares failed: {exc}",
                         "ipopt_success": False, "iterations": count[0], "evaluations": count[0],
