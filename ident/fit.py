@@ -713,7 +713,7 @@ class _NLP:
             "iterations": int(st.get("iter_count", cb.iter)), "wall_s": wall,
             "objective": float(sol["f"]), "converged": bool(st.get("success"))}
 
-    def solve_least_squares(self, w0, quiet=False, max_nfev=200):
+    def solve_least_squares(self, w0, quiet=False, max_nfev=200, algorithm="dogbox"):
         """The fit when every trial is forward-simulated (no states, no constraints): a
         bounded nonlinear least-squares problem in the whitened parameters alone, solved by
         scipy's dogleg method in a rectangular trust region ('dogbox', Voglis & Lagaris 2004),
@@ -722,11 +722,13 @@ class _NLP:
         reached the same optimum of the catamaran's 13-parameter fit (objective 60.65205 both,
         every value within 1e-4 relative) in 189 iterations and 212 s against 75 and 79 s: its
         scaling by the distance to the bounds made it creep (1e-4 per iteration) while the
-        added yaw inertia approached its bound 0. IPOPT's interior point, on the same problem,
-        reached the optimum's objective to 1e-4 in 30 iterations and then stalled for
-        hundreds at a parameter on its bound: its dual-infeasibility test cannot be met with
-        differenced derivatives. Returns (w, solver record) as `solve`; the polish decides
-        convergence by the Newton decrement as after IPOPT."""
+        added yaw inertia approached its bound 0; but in one study refit (displacement -10 %)
+        dogbox stopped where the polish found negative curvature (eigenvalue -13) and trf
+        from the same start converged: `fit` then runs trf (algorithm="trf"). IPOPT's interior point
+        stalled on the same problem for hundreds of iterations at a parameter on its bound
+        (its dual-infeasibility test cannot be met with differenced derivatives). Returns
+        (w, solver record) as `solve`; the polish decides convergence by the Newton decrement
+        as after IPOPT."""
         from scipy.optimize import least_squares
 
         r_fun = ca.Function("r", [self.w], [self.r])
@@ -754,10 +756,11 @@ class _NLP:
             return np.where(np.isfinite(J), J, 0.0)
 
         try:
-            res = least_squares(fun, z0, jac=jac, bounds=(lo, hi), method="dogbox",
+            res = least_squares(fun, z0, jac=jac, bounds=(lo, hi), method=algorithm,
                                 x_scale=1.0, ftol=1e-10, xtol=1e-10, gtol=1e-10, max_nfev=max_nfev)
         except (ValueError, np.linalg.LinAlgError) as exc:
-            return z0, {"method": "least_squares", "status": f"least_squares failed: {exc}",
+            return z0, {"method": "least_squares", "algorithm": algorithm,
+                        "status": f"least_squares ({algorithm}) failed: {exc}",
                         "ipopt_success": False, "iterations": count[0], "evaluations": count[0],
                         "wall_s": time.perf_counter() - t0,
                         "objective": float(np.sum(fun(z0) ** 2)), "converged": False}
@@ -765,7 +768,8 @@ class _NLP:
         if not quiet:
             sys.stderr.write("\n")
         return np.asarray(res.x, dtype=float), {
-            "method": "least_squares", "status": f"least_squares: {res.message}",
+            "method": "least_squares", "algorithm": algorithm,
+            "status": f"least_squares ({algorithm}): {res.message}",
             "ipopt_success": False, "iterations": int(res.njev or res.nfev),
             "evaluations": int(res.nfev), "wall_s": wall,
             "objective": float(res.fun @ res.fun), "converged": False}
@@ -1108,6 +1112,16 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
         w, solver = nlp.solve_least_squares(w0, quiet=quiet)
     if not solver["ipopt_success"]:
         w, solver = nlp.polish(w, solver, quiet=quiet)
+        if not solver["converged"] and solver.get("algorithm") == "dogbox":
+            first = solver
+            # from the same start: from dogbox's end point trf stopped at once (xtol)
+            w, solver = nlp.solve_least_squares(w0, quiet=quiet, algorithm="trf")
+            w, solver = nlp.polish(w, solver, quiet=quiet)
+            notes.append(f"least squares by dogbox ended short of a minimum ({first['status']}; "
+                         f"polish: {first['polish']['reason']}); trust-region-reflective "
+                         "least squares from the same start")
+            solver["iterations"] += first["iterations"]
+            solver["wall_s"] += first["wall_s"]
         if solver["converged"]:
             what = ("IPOPT stopped with" if solver["method"] == "ipopt"
                     else "scipy's least-squares solver stopped with")

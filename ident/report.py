@@ -26,7 +26,7 @@ from .errors import ShipidentError, UserError
 #: reproduced within their sigmas; issue 6 asks it of the catamaran
 CHI2_PER_DOF_MAX = 2.0
 #: How the report names the solver that ran (FitResult.solver["method"]).
-SOLVER_NAMES = {"ipopt": "IPOPT", "least_squares": "least-squares (scipy trf)"}
+SOLVER_NAMES = {"ipopt": "IPOPT", "least_squares": "scipy least-squares"}
 
 
 def _plt():
@@ -129,7 +129,9 @@ def write_report(rec, out_dir):
         ("chi-square per effective dof", _num(chi2 / dof) if chi2 is not None and dof else "n/a"),
         ("prior weight", _num(rec.get("prior_weight"))),
         ("solver", _esc(f"{solver.get('status')}, {solver.get('iterations')} "
-                        f"{SOLVER_NAMES.get(solver.get('method', 'ipopt'), 'solver')} iterations"
+                        f"{SOLVER_NAMES.get(solver.get('method', 'ipopt'), 'solver')}"
+                        + (f" ({solver['algorithm']})" if solver.get("algorithm") else "")
+                        + " iterations"
                         + (f" and {solver['polish'].get('steps')} polish steps"
                            if isinstance(solver.get("polish"), dict) else "")
                         + f", {solver.get('wall_s', float('nan')):.2f} s")),

@@ -319,6 +319,31 @@ def test_all_forward_fit_is_a_least_squares_problem_with_the_same_answer(twin_fi
         assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
 
 
+def test_least_squares_falls_back_to_trf_where_dogbox_stops_short(twin_file, monkeypatch):
+    """Where the polish finds dogbox's end point is not a minimum, the fit runs the
+    trust-region-reflective method from the same start, says so, and reaches the answer."""
+    free, only = ["N_r", "Y_v"], ["turn_35_1", "zigzag_20_20_4"]
+    ref = fit(twin_file, free=free, kinds=["simulation"], only=only, forward=only)
+    assert ref.solver["algorithm"] == "dogbox"
+    real, calls = F._NLP.polish, []
+
+    def polish(self, w, solver, quiet=True, max_steps=None):
+        calls.append(solver["algorithm"])
+        if len(calls) == 1:  # as if dogbox had stopped at a saddle
+            w, out = real(self, w, solver, quiet=quiet, max_steps=max_steps)
+            return w, dict(out, converged=False)
+        return real(self, w, solver, quiet=quiet, max_steps=max_steps)
+
+    monkeypatch.setattr(F._NLP, "polish", polish)
+    res = fit(twin_file, free=free, kinds=["simulation"], only=only, forward=only)
+    assert calls == ["dogbox", "trf"]
+    assert res.success and res.solver["algorithm"] == "trf"
+    assert any("trust-region-reflective least squares from the same start" in n
+               for n in res.notes)
+    for n in free:
+        assert abs(res.values()[n] - ref.values()[n]) < 0.01 * ref.parameters[n]["std"], n
+
+
 def test_forward_jacobian_is_one_sided_at_a_bound(ship, twin_file):
     """A step beyond a bound is not a ship (with_params refuses it): there the forward
     Jacobian is the one-sided difference from inside, elsewhere the central one."""
