@@ -108,6 +108,7 @@ class FitResult:
     command: str = ""
     trialset_file: str = ""
     sources: dict = field(default_factory=dict)
+    targets: dict = field(default_factory=dict)  # the trial file's fit.targets
 
     @property
     def success(self):
@@ -148,7 +149,7 @@ class FitResult:
             "chi2": self.chi2, "dof_effective": self.dof_effective,
             "prior_weight": self.prior_weight, "start": self.start, "notes": self.notes,
             "command": self.command, "trialset_file": self.trialset_file,
-            "sources": self.sources, "versions": versions(),
+            "sources": self.sources, "targets": self.targets, "versions": versions(),
         }
 
 
@@ -1223,11 +1224,12 @@ def _result(ts, ship, case, nlp, w, solver, data, priors, start_info, notes):
                      + ", ".join(n for n, b in zip(free, at_bound) if b))
     ident = {"singular_values": svals, "threshold": IDENT_THRESHOLD,
              "units": "data sigma per prior std", "unidentifiable": unident}
+    targets = {k: float(v) for k, v in ((ts.fit or {}).get("targets") or {}).items()}
     return FitResult(ts.name, ship.name, case, free, {}, parameters, C, corr, residuals,
                      solver, ident, verification, chi2, float(nd - hat_trace),
                      nlp.prior_weight, start_info, notes,
                      trialset_file=os.path.abspath(str(ts.file)),
-                     sources=dict(ts.sources))
+                     sources=dict(ts.sources), targets=targets)
 
 
 def verify(ship, nlp, fitted, data, model):

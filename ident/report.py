@@ -29,6 +29,37 @@ CHI2_PER_DOF_MAX = 2.0
 SOLVER_NAMES = {"ipopt": "IPOPT", "least_squares": "scipy least-squares"}
 
 
+def target_checks(rec):
+    """[(sentence, met)] for the trial file's acceptance targets (fit.json "targets", from
+    fit.targets: chi2_per_dof, max_abs_z, within_pct), each naming what misses it."""
+    targets, out = rec.get("targets") or {}, []
+    res = [r for r in rec.get("residuals", []) if r.get("z") is not None]
+    chi2, dof = rec.get("chi2"), rec.get("dof_effective")
+    if "chi2_per_dof" in targets and chi2 is not None and dof:
+        lim, val = targets["chi2_per_dof"], chi2 / dof
+        text = (f"Target: chi-square per effective dof at most {lim:g}: {val:.3g}, "
+                f"{'met' if val <= lim else 'MISSED'}.")
+        out.append((text, val <= lim))
+    if "max_abs_z" in targets and res:
+        lim = targets["max_abs_z"]
+        worst = max(abs(r["z"]) for r in res)
+        beyond = [_label(r) for r in res if abs(r["z"]) > lim]
+        out.append((f"Target: no residual beyond {lim:g} sigma: largest {worst:.3g}, "
+                    + ("met." if not beyond else f"MISSED ({', '.join(beyond)})."), not beyond))
+    if "within_pct" in targets:
+        lim = targets["within_pct"]
+        rel = [(r, 100.0 * (r["fitted"] - r["measured"]) / r["measured"])
+               for r in rec.get("residuals", []) if r.get("measured")]
+        miss = [f"{_label(r)} {d:+.1f} %" for r, d in rel if abs(d) > lim]
+        out.append((f"Target: every fitted value within {lim:g} % of its measurement: "
+                    + ("met." if not miss else f"MISSED ({', '.join(miss)})."), not miss))
+    return out
+
+
+def _label(r):
+    return f"{r['trial']}:{r['quantity']}" + (f"[{r['index']}]" if r.get("index") else "")
+
+
 def _plt():
     import matplotlib
 
@@ -121,6 +152,8 @@ def write_report(rec, out_dir):
                            + ("" if good else "; the model does not reproduce the data "
                               "within their sigmas, so its predictions carry a model error "
                               "the bands below do not contain")) + ".</p>")
+    for text, met in target_checks(rec) if success else []:
+        verdict += f"<p class='{'ok' if met else 'bad'}'>" + _esc(text) + "</p>"
     summary = [
         ("trial set", _esc(rec.get("trialset"))), ("ship", _esc(rec.get("ship"))),
         ("case", _esc(rec.get("case"))), ("free parameters", _esc(", ".join(free))),

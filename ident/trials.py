@@ -23,6 +23,10 @@ from .specs import ManoeuvreSpec, parse_spec
 from .units import convert, dimension
 
 KINDS = ("sea_trial", "simulation", "estimate")
+#: A case study's acceptance targets (fit.targets), checked in its report: chi-square per
+#: effective dof at most, no residual beyond this many sigma, every fitted value within this
+#: many percent of its measurement.
+FIT_TARGETS = ("chi2_per_dof", "max_abs_z", "within_pct")
 REQUIRED_PARTICULARS = ("Lpp_m", "B_m", "T_m", "rho_kg_m3")
 _ID_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
 # Suffixes whose values are physical sizes and so must be positive.
@@ -276,14 +280,22 @@ class _Validator:
 
     def fit_section(self, raw):
         """fit: {free: [names], priors: {name or u0:TRIAL: {mean, std | rel}},
-        sigma: {quantity: value in its registry unit}, kinds: [kinds]}; names are checked
-        against the ship by the fit itself (the loader does not build ships)."""
+        sigma: {quantity: value in its registry unit}, kinds: [kinds], forward, soft,
+        targets: {FIT_TARGETS key: positive number}}; names are checked against the ship by
+        the fit itself (the loader does not build ships)."""
         raw = self.mapping(raw, "top level", "fit")
         unknown = set(map(str, raw)) - {"free", "priors", "sigma", "kinds", "forward", "soft",
-                                         "note"}
+                                         "targets", "note"}
         if unknown:
             self.fail("fit", None, f"unknown keys {sorted(unknown)} (free, priors, sigma, kinds, "
-                      "forward, soft, note)")
+                      "forward, soft, targets, note)")
+        targets = self.mapping(raw.get("targets") or {}, "fit", "targets")
+        bad = set(map(str, targets)) - set(FIT_TARGETS)
+        if bad:
+            self.fail("fit", "targets", f"unknown keys {sorted(bad)} ({', '.join(FIT_TARGETS)})")
+        for key, val in targets.items():
+            if not self.number(val, "fit", f"targets.{key}") > 0:
+                self.fail("fit", f"targets.{key}", "must be positive")
         for key in ("free", "kinds", "forward", "soft"):
             val = raw.get(key)
             if val is not None and (not isinstance(val, list)

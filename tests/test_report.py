@@ -100,3 +100,26 @@ def test_report_says_when_a_speed_dependent_derivative_changes_sign(fit_dir, tmp
                 "sign_change": True}}
     page = Path(write_report(rec, str(tmp_path / "flip"))).read_text()
     assert "Physically implausible: N_r change sign" in page
+
+
+def test_report_checks_the_trial_files_targets(fit_dir, tmp_path):
+    """fit.targets (in fit.json as "targets") are each checked in the verdict, met or MISSED,
+    naming every residual that misses."""
+    import json
+    from pathlib import Path
+
+    from ident.report import target_checks, write_report
+
+    rec = json.loads((fit_dir / "fit.json").read_text())
+    assert rec["targets"] == {}
+    assert target_checks(rec) == []
+    worst = max(rec["residuals"], key=lambda r: abs(r["fitted"] - r["measured"]) / r["measured"])
+    off = 100 * abs(worst["fitted"] - worst["measured"]) / worst["measured"]
+    rec["targets"] = {"chi2_per_dof": 1e-9, "max_abs_z": 1e3, "within_pct": 0.5 * off}
+    checks = target_checks(rec)
+    assert [met for _, met in checks] == [False, True, False]
+    assert worst["trial"] in checks[2][0] and "MISSED" in checks[2][0]
+    page = Path(write_report(rec, str(tmp_path / "t"))).read_text()
+    assert "Target: every fitted value within" in page and "Target: no residual beyond" in page
+    rec["targets"] = {"within_pct": 2 * off}
+    assert target_checks(rec)[0][1] is True

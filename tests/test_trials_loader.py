@@ -307,6 +307,9 @@ def test_mutated_shipped_files_raise_only_trialdata_error(where, value):
     ({"soft": ["tc"]}, ("fit", "soft", "'tc' is not TRIAL:QUANTITY")),
     ({"soft": ["tc:furlongs"]}, ("fit", "soft", "registry quantity")),
     ({"forward": "tc"}, ("fit", "forward", "list of names")),
+    ({"targets": {"within": 5}}, ("fit", "targets", "unknown keys ['within']")),
+    ({"targets": {"within_pct": -5}}, ("fit", "targets.within_pct", "must be positive")),
+    ({"targets": {"chi2_per_dof": "two"}}, ("fit", "targets.chi2_per_dof")),
 ])
 def test_bad_fit_soft_or_forward(tmp_path, fit, fragments):
     doc = copy.deepcopy(GOOD)

@@ -325,6 +325,7 @@ fit:
     4 converged, every value within 1 nominal std.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, Y_v_fn1, C_cf, jet_slew_rate, jet_flow_coef,
          jet_eta_rev, m_x, m_y, J_z]
+  targets: {chi2_per_dof: 2, max_abs_z: 3}  # issue 6
   forward: [zigzag30_rpm1940, zigzag30_rpm1000, turn30_rpm1940, turn0_rpm1940_600, stop_rpm1940,
             accel_rpm1940]
   soft: ["turn30_rpm1940:speed_loss_pct", "accel_rpm1940:time_to_speed_s"]

@@ -165,6 +165,7 @@ fit:
     hold the thrust deduction near 0.1. The fitted model's crash stop without the program:
     916 m, with it 875 m, 4.4 % shorter (seed 1022 / 977 m, 4.4 %).
   free: [N_r, t_P_astern]
+  targets: {within_pct: 5}  # issue 6
   forward: [crashstop_csp_on]
   priors:
     t_P_astern: {mean: 0.0, std: 0.15}

@@ -166,6 +166,7 @@ fit:
     time. Fitted model with a crash-stop program: 837 m, 1.5 % shorter (seed 775 / 742 m,
     4.3 %). Pitch in the turn: outer 77.6 +- 1.7 %, inner 77.3 +- 1.3 % (seed 73 / 82 %).
   free: [N_r, t_P_astern]
+  targets: {within_pct: 5}  # issue 6
   forward: [crashstop]
   priors:
     t_P_astern: {mean: 0.0, std: 0.15}
