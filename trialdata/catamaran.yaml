@@ -256,73 +256,76 @@ fit:
     Froude-number dependence, and that of the sway derivative Y_v (the seed's derivatives
     'amended in term of the speed'; the trials' overshoots fall with rpm at 1940 and after the
     first overshoot there, and rise at 1000 rpm, which speed-independent derivatives cannot
-    give), the cross-flow coefficient, the nozzle slew rate (assumed 15 deg/s; it sets how the
-    two zig-zags differ when the derivatives do not), the jets' flow per rpm (with the
-    approach-speed prior below: the full speed at 1940 rpm is not in the seed) and the
-    buckets' astern effectiveness (the stop). Prior widths: the spread of the two sources
-    pooled for the hull prior (Clarke per demihull against the Delft catamaran 372: N'_r
-    -0.070 against -0.014, so 0.8 of the pooled value; N'_v -0.145 against -0.265, 0.35), 0.5
-    on the cross-flow coefficient and 0.6 on the slew rate (both assumptions), 0.5 on the
-    jets' flow per rpm (it balances an assumed resistance at an assumed speed), the default
-    30 % elsewhere, 0 +- 2 and 0 +- 20 on the Froude-number coefficients (a twentieth of their
-    range). Every trial is fitted by forward simulation (`forward`): with no shooting states
-    left the fit is a bounded least-squares problem in the parameters (scipy's
-    trust-region-reflective solver), which converges from the prior (20 to 190 evaluations,
-    30 s to 4 min); the multiple-shooting NLP, with the soft targets, found no feasible
-    point. The paper's simulated speed loss (40 %, sigma 25 %) and
-    acceleration time (50 s, sigma 30 %) are in the fit as soft targets (`soft`).
-    Status 2026-12-17 (session 4), the hull's speed dependence in the exponential form
+    give: tests/test_catamaran.py shows the prior's two zig-zags Froude-similar), the
+    cross-flow coefficient, the nozzle slew rate (assumed 15 deg/s), the jets' flow per rpm
+    (with the approach-speed prior below: the full speed at 1940 rpm is not in the seed), the
+    buckets' astern effectiveness (the stop) and the added masses m_x, m_y, J_z (issue 6 asks
+    for them). Prior widths: the spread of the two sources pooled for the hull prior (Clarke
+    per demihull against the Delft catamaran 372: N'_r -0.070 against -0.014, so 0.8 of the
+    pooled value; N'_v -0.145 against -0.265, 0.35), 0.5 on the cross-flow coefficient and 0.6
+    on the slew rate (both assumptions), 0.5 on the jets' flow per rpm (it balances an assumed
+    resistance at an assumed speed), the parameter files' own elsewhere, 0 +- 2 and 0 +- 20 on
+    the Froude-number coefficients (a twentieth of their range). Every trial is fitted by
+    forward simulation (`forward`): with no shooting states left the fit is a bounded
+    least-squares problem in the parameters (scipy's dogbox, trust-region-reflective where
+    dogbox stops short); the multiple-shooting NLP, with the soft targets, found no feasible
+    point. The paper's simulated speed loss (40 %, sigma 25 %) and acceleration time (50 s,
+    sigma 30 %) are in the fit as soft targets (`soft`).
+    Status 2026-12-17 (session 5), speed dependence in the exponential form
     (models.catamaran.SPEED_FORM: NAME exp(fn1 dFn + fn2 dFn^2), which cannot change sign):
-    converges (about 190 least-squares evaluations, 2-4 min); chi2 51.3 on 10.8 effective
-    dof, 4.75 per dof against the target of 2 (MISSED), largest |z| 3.16 (two residuals
-    beyond 3 sigma: MISSED). The misfit is the shape of the 1940 rpm zig-zag: 13, 5, 5, 7, 6
-    deg measured, 8.8 then 11.1-11.4 fitted (1000 rpm: 11, 17, 17, 18, 16 against 14.8 then
-    15.3-15.4); turns 93.6 m (90) and 306 m (288); stop 61.4 m / 15.8 s (54 m / 14 s);
-    speed loss 48.6 % (40, soft) and acceleration 27 s (50, soft). The fitted 1940 rpm
-    approach is 8.1 m/s (15.7 kn; prior 22 +- 4), the fitted runs span Fn 0.09-0.43 against
-    Fn_ref 0.60 (the assumed 22 kn). Y_v's factor exp(4.79 dFn) falls to 0.09 at Fn 0.09:
-    the data would have almost no sway damping at low speed, a magnitude no hull has either,
-    and the identifiability summary names Y_v_fn1, N_r_fn1, N_v and the slew rate as not
-    determined by the data. No speed law tried makes the first 1940 rpm overshoot the
-    largest: in the fitted model the yaw rate at every execute is the same (3.8-3.9 deg/s)
-    although the ship has slowed from 6.4 to 4.6 m/s, because the jets' thrust rises as the
-    ship slows; the trials' 13 then 5 deg need the first swing's yaw rate about twice the
-    later ones'. What the model lacks for it (running trim, the jets at changing speed) is
-    open.
+    converges (75 least-squares iterations and one polish step, 67 s), verified; chi2 36.8 on
+    10.6 effective dof = 3.47 per dof against the target of 2 (MISSED); largest |z| 2.87, no
+    residual beyond 3 sigma (met). 1940 rpm overshoots 13, 5, 5, 7, 6 deg measured, 7.3, 9.0,
+    9.3, 9.3, 9.3 fitted; 1000 rpm 11, 17, 17, 18, 16 against 15.5, 15.6, 15.3, 15.2, 15.2;
+    turns 91.7 m (90) and 294 m (288); stop 64.6 m / 14.5 s (54 m / 14 s); speed loss 39.7 %
+    (40, soft) and acceleration 23.6 s (50, soft). Fitted 1940 rpm approach 9.2 m/s (17.9 kn;
+    prior 22 +- 4), 1000 rpm 4.74 m/s; steady r' in the 30 deg turn 0.785 (the 0.8 the paper
+    says a 2.5 L circle needs). Speed factors over the fitted runs' Fn 0.12-0.49 (Fn_ref 0.60):
+    Y_v 0.85-0.96, N_r 0.46-1.10, N_v 1.45-4.9 (the destabilising Munk moment five times its
+    high-speed value at the 1000 rpm zig-zag's speeds: what makes that zig-zag wild and the
+    1940 rpm one tame; large, but of one sign). Two added masses end on their bound 0: m_x
+    (0.2 prior std below its estimate, it barely matters) and J_z (2.6 std below the pooled
+    0.026): the fitted yaw inertia is the rigid body's alone, 0.0114 against the prior's
+    0.0379 (with J_z), which lets the later 1940 rpm swings check sooner; a sign of what the
+    model lacks rather than a measurement of J_z (without the added masses free: chi2 51.3,
+    4.75 per dof, two residuals beyond 3 sigma). Identifiability: N_r, N_r_fn1, N_v and m_y
+    are not determined by the data (prior-held). No speed law tried makes the first 1940 rpm
+    overshoot the largest: in the fitted model the yaw rate at every execute is about the same
+    although the ship slows by 28 %, because the jets' thrust rises as the ship slows; the
+    trials' 13 then 5 deg need the first swing's yaw rate about twice the later ones'. What
+    the model lacks for it (running trim, the jets at changing speed) is open.
     The polynomial form (build_catamaran(speed_form="polynomial"), NAME (1 + fn1 dFn + fn2
-    dFn^2)) fits the same data to chi2 24.6 on 9.55 (2.58 per dof, largest |z| 2.17), but
-    NOT PHYSICALLY, as the fit's report then says: over the trials' Fn 0.09-0.43 Y_v's factor
-    runs from -1.41 to 0.19 and N_r's from -1.61 to 0.81 (both change sign); without
-    Y_v_fn1 (39.7 on 10.7, 3.7 per dof, soft targets in; 37.8 on 8.75 in session 3 without
-    them) N_v's and N_r's factors were -1.54..-0.19 and -3.6..-0.25: both reversed over the
-    whole range. Variants tried in the polynomial form, none physical either: N_v_fn2
-    (chi2 41.0, a worse local minimum); N_v_fn2, Y_r_fn1, Y_v_fn1 (23.2 on 9.33); Y_v_fn1,
-    Y_v_fn2 (27.7); Y_v_fn1 with the bucket stroke time and the engine's time constant
-    (23.2 on 9.4; bucket 1.7 +- 0.7 s against the assumed 2.5); the bucket and engine times
-    without Y_v_fn1 do not converge (the polish finds no descent at decrement 0.11); X_vr
-    changes nothing (24.64); m_x and J_z give 19.2 on 9.6 (2.0 per dof) only by taking m_x
-    to its bound 0 and J_z to 0.006 (prior 0.026 +- 0.010): nuisance freedom. In the
-    exponential form with N_v_fn2 and Y_v_fn2 free as well: 39.4 on 10.7 (3.68 per dof), but
-    Y_v's factor falls to 4e-4 at Fn 0.09 (Y_v_fn2 -29 +- 19).
-    Leave-one-out (`shipident study loo catamaran`, 9.6 min on a loaded machine): all 6
-    refits converge (session 3, multiple shooting, nine parameters: 3 of 5); 16 left-out
-    values predicted, 8 beyond 3 sigma: without the 1000 rpm zig-zag its overshoots 2-5 come
-    out at 3.1 deg (16-18 measured, z 5.8 to 6.7: the speed laws fitted at 1940 rpm speeds
-    extrapolate to a far too stable ship at 1000 rpm); without the 1940 rpm zig-zag 21.6-22.1
-    deg (5-13, z -1.4 to -3.2); without the 30 deg turn 161 m (90, z -5.0); without the
-    differential-thrust turn 1310 +- 313 m (288, z -3.3); without the stop 74.8 m and 27.5 s
-    (z -1.9); without the acceleration 27.0 s (50, z 1.5). Each trial type carries parameters
-    the others do not determine.
+    dFn^2)), ten parameters without the added masses, fits the same data to chi2 24.6 on 9.55
+    (2.58 per dof, largest |z| 2.17), but NOT PHYSICALLY, as the fit's report then says: over
+    the trials' Fn 0.09-0.43 Y_v's factor runs from -1.41 to 0.19 and N_r's from -1.61 to 0.81
+    (both change sign); in session 3's nine-parameter fit N_v's and N_r's factors were
+    -1.54..-0.19 and -3.6..-0.25, both reversed over the whole range. Variants tried in session
+    4 (ten parameters; none physical or none better): N_v_fn2 (chi2 41.0, a worse local
+    minimum); N_v_fn2, Y_r_fn1 (23.2 on 9.33); Y_v_fn2 (27.7); the bucket stroke time and the
+    engine's time constant (23.2 on 9.4; bucket 1.7 +- 0.7 s against the assumed 2.5); X_vr
+    (no change); m_x and J_z in the polynomial form (19.2 on 9.6, 2.0 per dof, m_x and J_z to
+    0 as here); exponential with N_v_fn2 and Y_v_fn2 (3.68 per dof, Y_v's factor 4e-4 at Fn
+    0.09).
+    Leave-one-out (`shipident study loo catamaran`, 4.7 min with another fit running): all 6
+    refits converge; 16 left-out values predicted, 6 beyond 3 sigma (8 with the ten-parameter
+    set): without the 1000 rpm zig-zag its overshoots come out at 2.9-3.6 deg (11-18
+    measured, z 3.4 to 6.9: the speed laws fitted at 1940 rpm speeds extrapolate to a far too
+    stable ship at 1000 rpm); without the differential-thrust turn 1274 +- 309 m (288, z
+    -3.2); within 3 sigma: without the 1940 rpm zig-zag 21.8-22.3 deg (5-13, z -1.3 to -2.8),
+    without the 30 deg turn 142 m (90, z -2.4) and 25 % speed loss (40, z 1.3), without the
+    stop 82.9 m and 18.5 s (z -2.4, -1.1), without the acceleration 23.1 s (50, z 1.8). Each
+    trial type carries parameters the others do not determine.
     Particulars +-10 % (`shipident study particulars catamaran --vary Lpp_m,displacement_t`,
-    30 min on a loaded machine): 3 of 4 refits converge; length -10 % does not (the least
-    squares reach their 200-evaluation limit, the polish finds no descent at decrement 2,
-    from the prior and from the nominal fit's values). Length +10 %: every fitted value
-    within 0.9 nominal std (jet_eta_rev -0.88, N_v -34 % = -0.52 std, the jets' flow 0.46);
-    displacement -/+10 %: every value within 0.4 std (the jets' flow -3.4 / +3.9 %; +10 %
-    converges only from the nominal fit's values, from the prior the least squares reach
-    their limit); chi2
-    54.6 (length +10 %), 53.0 / 51.6 (displacement) against 51.3. In the polynomial form all
-    4 converged, every value within 1 nominal std.
+    8.8 min with two other jobs running): all 4 refits converge (displacement -10 %: dogbox
+    stopped at negative curvature, the trust-region-reflective fallback converged; with the
+    ten-parameter set length -10 % did not converge at all). Length -/+10 %: the largest moves
+    are the buckets' astern effectiveness (+10.4 / -12.1 %, 0.91 / 1.07 nominal std) and
+    the jets' flow per rpm (-9.6 / +7.9 %, 0.96 / 0.78 std: it scales with the speed the length sets
+    through the Froude number), every other value within 0.4 std (N_v +17.8 / -12.1 %, 0.40 /
+    0.27 std); displacement -/+10 %: every value within 0.6 std (jet_eta_rev -7.5 / +6.8 %, the jets'
+    flow -2.2 / +2.1 %); m_x and J_z stay on their bound 0 in every variant; chi2 41.4 / 34.7
+    (length), 36.2 / 37.5 (displacement) against 36.8. The fit does not depend on the assumed
+    particulars being exact beyond about one posterior std.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, Y_v_fn1, C_cf, jet_slew_rate, jet_flow_coef,
          jet_eta_rev, m_x, m_y, J_z]
   targets: {chi2_per_dof: 2, max_abs_z: 3}  # issue 6
