@@ -330,5 +330,18 @@ fit:
     the case-1 prior. Free: the wave-resistance scale (Holtrop outside its C_P range), the
     cross-flow coefficient, the rudder's flow straightening and slipstream share, and the
     propeller's thrust factor (the prior reaches only 17.7 km/h against the seed's 22 km/h).
+    Result 2026-12-17 (issue 6 target: every change from case 1 in advance, tactical
+    diameter and straight-run time that the seed shows as larger than 5 % predicted with its
+    sign and within +-50 % of its size): 4 of the 9 scored changes met, MISSED for 5. Met:
+    case 2 advance (seed +36 %, model +20 %) and tactical diameter (+67 %, +34 %: 0.51 of it),
+    case 3 tactical diameter (+14 %, +16 %), case 4 advance (+8.0 %, +7.5 %). Missed: case 5
+    all three (run time +6.8 % against +2.0 %, advance +8.0 % against -0.6 %, tactical
+    diameter +6.2 % against -1.1 %): the pump propeller has no data in the seed, its
+    characteristic is an assumed scenario (data); case 4 tactical diameter (+6.2 % against
+    +10.9 %, 1.76 times): the Jenckel rudders' coefficients are assumptions as well (data); case 2 run time (+17.9 % against +6.3 %, 0.35 of it): the seed's lengthened ship
+    loses 4.8 % of its top speed and 15 % of its mean speed over the 1.5 km, so it
+    accelerates far more slowly than its top speed implies; the model loses 4.6 % and 6.0 %,
+    as its 20 % more mass and its resistance give (what else the seed's simulator changed
+    for case 2 is not in its text).
   free: [C_W_scale, c_lat, gamma_R, k_slip, kT_factor]
   kinds: [simulation]

@@ -165,6 +165,15 @@ fit:
     stopping time 161 s (-14.5 % of 188): the 5 % target is MISSED for the advance and the
     time. Fitted model with a crash-stop program: 837 m, 1.5 % shorter (seed 775 / 742 m,
     4.3 %). Pitch in the turn: outer 77.6 +- 1.7 %, inner 77.3 +- 1.3 % (seed 73 / 82 %).
+    Why the two misses: the advance is the turn's initial response and the tactical diameter
+    its steady part; the trial's advance is short for its diameter (444 / 537 = 0.83, the
+    model 0.86), and one yaw derivative moves both together (model: the parameters that set
+    the first 90 deg apart from the steady turn, the rudder's force at the start and the
+    yaw inertia, are held at their priors to keep 2 degrees of freedom). The stop: the
+    trial's mean speed from the order to rest is 887 m / 188 s = 4.7 m/s, the model's 5.3
+    m/s at about the same reach, so the trial ends with a longer slow tail; the one
+    parameter of the stop, the thrust deduction astern, moves reach and time together (model,
+    or data: when a ship is 'stopped' is read at sea from a small residual speed).
   free: [N_r, t_P_astern]
   targets: {within_pct: 5}  # issue 6
   forward: [crashstop]
