@@ -274,7 +274,7 @@ fit:
     Status 2026-12-17 (session 5), speed dependence in the exponential form
     (models.catamaran.SPEED_FORM: NAME exp(fn1 dFn + fn2 dFn^2), which cannot change sign):
     converges (75 least-squares iterations and one polish step, 67 s), verified; chi2 36.8 on
-    10.6 effective dof = 3.47 per dof against the target of 2 (MISSED); largest |z| 2.87, no
+    10.6 effective dof = 3.49 per dof against the target of 2 (MISSED); largest |z| 2.87, no
     residual beyond 3 sigma (met). 1940 rpm overshoots 13, 5, 5, 7, 6 deg measured, 7.3, 9.0,
     9.3, 9.3, 9.3 fitted; 1000 rpm 11, 17, 17, 18, 16 against 15.5, 15.6, 15.3, 15.2, 15.2;
     turns 91.7 m (90) and 294 m (288); stop 64.6 m / 14.5 s (54 m / 14 s); speed loss 39.7 %
