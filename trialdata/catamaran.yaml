@@ -289,11 +289,25 @@ fit:
     0.0379 (with J_z), which lets the later 1940 rpm swings check sooner; a sign of what the
     model lacks rather than a measurement of J_z (without the added masses free: chi2 51.3,
     4.75 per dof, two residuals beyond 3 sigma). Identifiability: N_r, N_r_fn1, N_v and m_y
-    are not determined by the data (prior-held). No speed law tried makes the first 1940 rpm
-    overshoot the largest: in the fitted model the yaw rate at every execute is about the same
-    although the ship slows by 28 %, because the jets' thrust rises as the ship slows; the
-    trials' 13 then 5 deg need the first swing's yaw rate about twice the later ones'. What
-    the model lacks for it (running trim, the jets at changing speed) is open.
+    are not determined by the data (prior-held). WHY the target is missed (data against the
+    model's speed law): each zig-zag alone is reproduced. The 1940 rpm zig-zag alone (`--only
+    zigzag30_rpm1940`, 16 s): chi2 1.25 on 3.2, overshoots 12.3 then 6.4 (13, 5, 5, 7, 6), its
+    runs at Fn 0.37-0.52 and N_r's factor rising from 1.26 to 4.65 as the ship slows (N_r_fn2
+    25): the first swing, at the highest speed, has the least yaw damping. The 1000 rpm
+    zig-zag alone: chi2 2.35 on 3.4, 13.6 then 16.4-16.6 (11, 17, 17, 18, 16), at Fn
+    0.19-0.29 with N_r's factor 0.64-0.83. Together they need yaw damping that rises about
+    fourfold as the ship slows from Fn 0.52 to 0.37 and falls about sixfold again by Fn 0.29 (the
+    1940 rpm law extrapolates to 28-74 times at the 1000 rpm speeds): a narrow hump near Fn 0.3-0.37,
+    which exp(fn1 dFn + fn2 dFn^2) with fn2 0 +- 20 cannot make; the joint fit compromises
+    (7.3 then 9.3 deg at 1940 rpm), and the added yaw inertia going to 0 is the part of that
+    compromise the speed law leaves over. With N_r's speed-law priors widened tenfold (fn1 0 +-
+    20, fn2 0 +- 200; a variant file, 3.2 min) the joint fit reaches 25.3 on 9.95 (2.54 per
+    dof, still above 2): fn1 on its bound -20, fn2 -33, a wide hump peaking at Fn 0.30 with
+    N_r 21 times its Fn_ref value there and N_r itself 0.0038 (a tenth of the prior), the
+    later 1940 rpm overshoots still 9.0 deg (5-7): not adopted, a law no hull data support.
+    Whether a semi-displacement hull has such a hump (the
+    hump speed of its resistance is near Fn 0.4-0.5, where running trim changes fastest) or the
+    two zig-zags were run in different conditions cannot be told from the seed.
     The polynomial form (build_catamaran(speed_form="polynomial"), NAME (1 + fn1 dFn + fn2
     dFn^2)), ten parameters without the added masses, fits the same data to chi2 24.6 on 9.55
     (2.58 per dof, largest |z| 2.17), but NOT PHYSICALLY, as the fit's report then says: over
