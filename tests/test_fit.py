@@ -281,9 +281,9 @@ def test_bounded_newton_step_is_the_box_constrained_minimum_of_the_quadratic():
               np.array([-30.0, 1.0, 9.0])):
         newton = -np.linalg.solve(H, g)
         dz = F._bounded_newton_step(H, g, z, lo, hi, newton)
-        ref = minimize(lambda d: 0.5 * d @ H @ d + g @ d, np.zeros(3), jac=lambda d: H @ d + g,
-                       bounds=list(zip(lo - z, hi - z)), method="L-BFGS-B",
-                       options={"ftol": 1e-14, "gtol": 1e-12}).x
+        ref = minimize(lambda d, g=g: 0.5 * d @ H @ d + g @ d, np.zeros(3),
+                       jac=lambda d, g=g: H @ d + g, bounds=list(zip(lo - z, hi - z)),
+                       method="L-BFGS-B", options={"ftol": 1e-14, "gtol": 1e-12}).x
         assert np.all(z + dz >= lo - 1e-12) and np.all(z + dz <= hi + 1e-12)
         assert dz == pytest.approx(ref, abs=1e-6)
         if np.all((z + newton >= lo) & (z + newton <= hi)):
