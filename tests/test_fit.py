@@ -319,6 +319,16 @@ def test_all_forward_fit_is_a_least_squares_problem_with_the_same_answer(twin_fi
         assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
 
 
+def test_fit_json_carries_the_trial_files_targets(twin_file):
+    """fit.targets reach fit.json as "targets" (what the report checks); none gives {}."""
+    ts = load_trialset(twin_file)
+    plain = fit(ts, free=["N_r"], kinds=["simulation"], only=["turn_35_1"])
+    assert plain.to_json()["targets"] == {}
+    ts.fit = dict(ts.fit or {}, targets={"chi2_per_dof": 2, "within_pct": 5})
+    res = fit(ts, free=["N_r"], kinds=["simulation"], only=["turn_35_1"])
+    assert res.to_json()["targets"] == {"chi2_per_dof": 2.0, "within_pct": 5.0}
+
+
 def test_least_squares_falls_back_to_trf_where_dogbox_stops_short(twin_file, monkeypatch):
     """Where the polish finds dogbox's end point is not a minimum, the fit runs the
     trust-region-reflective method from the same start, says so, and reaches the answer."""
