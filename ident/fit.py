@@ -1404,7 +1404,10 @@ def convex_step(ship, trials, free, priors, data, prior_weight, z0, trust=1.0, r
                         ("w", prior_weight), ("trust", trust)):
         par[name].value = value
     try:
-        prob.solve()
+        # the problem object is cached per shape (_start_qp): without this its solver starts
+        # from the previous fit's solution, and the same fit repeated in one process started
+        # 2e-6 apart and took 65, 73 and 58 least-squares iterations
+        prob.solve(warm_start=False)
     except cp.error.SolverError:
         return z0, info
     if dz.value is None:
