@@ -164,6 +164,12 @@ fit:
     advance too (both fall together with N_r), and the reach's 10 % sigma lets the prior
     hold the thrust deduction near 0.1. The fitted model's crash stop without the program:
     916 m, with it 875 m, 4.4 % shorter (seed 1022 / 977 m, 4.4 %).
+    A third free parameter (2026-12-17, session 5; 4 values, so 1 degree of freedom before
+    the priors): m_y gives tactical diameter +7.7 % and advance -3.6 %, N_v +6.7 % and -4.2 %,
+    Y_v +8.2 % and -3.9 % (J_z in session 4: +6.1 % and -1.5 %), none within 5 %. The turn's
+    sigma is 5 %, the target itself: with the priors on, the fit stops where the turn's
+    residuals are 1.3-1.6 sigma, which is 6.7-8.2 % (data: a 5 % target needs the turn
+    reproduced to a third of its stated uncertainty).
   free: [N_r, t_P_astern]
   targets: {within_pct: 5}  # issue 6
   forward: [crashstop_csp_on]
