@@ -291,6 +291,13 @@ class _Progress(ca.Callback):
         return [0]
 
 
+def _theta_bounds(ship, free):
+    """(lo, hi) arrays of the free parameters' own bounds, +-inf where a side is open."""
+    pars = [ship.params[n] for n in free]
+    return (np.array([-np.inf if p.lo is None else p.lo for p in pars], dtype=float),
+            np.array([np.inf if p.hi is None else p.hi for p in pars], dtype=float))
+
+
 class _Forward(ca.Callback):
     """One trial fitted by single shooting: its table values (in `rows` order, (quantity,
     index) pairs) from the forward simulator as a function of the whitened parameters z,
@@ -310,11 +317,9 @@ class _Forward(ca.Callback):
         self.ship, self.trial, self.free, self.rows = ship, trial, list(free), list(rows)
         self.mean, self.std = np.asarray(mean), np.asarray(std)
         self.lo, self.hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
-        # the parameters' own bounds: z on a bound maps onto it only to within rounding, and
-        # a value 1e-18 beyond (an added mass of -1e-18) is refused as not a ship
-        bound = [(ship.params[n].lo, ship.params[n].hi) for n in self.free]
-        self.theta_lo = np.array([-np.inf if a is None else a for a, _ in bound], dtype=float)
-        self.theta_hi = np.array([np.inf if b is None else b for _, b in bound], dtype=float)
+        # z on a bound maps onto it only to within rounding, and a value 1e-18 beyond (an
+        # added mass of -1e-18) is refused as not a ship
+        self.theta_lo, self.theta_hi = _theta_bounds(ship, self.free)
         self.cache = {}
         self.jac = None  # the Jacobian callback must outlive the graph that calls it
         self.construct(name, {})
@@ -724,9 +729,9 @@ class _NLP:
         every value within 1e-4 relative) in 189 iterations and 212 s against 75 and 79 s: its
         scaling by the distance to the bounds made it creep (1e-4 per iteration) while the
         added yaw inertia approached its bound 0; but in one study refit (displacement -10 %)
-        dogbox stopped where the polish found negative curvature (eigenvalue -13) and trf
-        from the same start converged: `fit` then runs trf (algorithm="trf"). IPOPT's interior point
-        stalled on the same problem for hundreds of iterations at a parameter on its bound
+        dogbox stopped where the polish found negative curvature (eigenvalue -12.6) and trf
+        from the same start converged: `fit` then runs trf (algorithm="trf"). IPOPT's
+        interior point stalled on the same problem for hundreds of iterations at a parameter on its bound
         (its dual-infeasibility test cannot be met with differenced derivatives). Returns
         (w, solver record) as `solve`; the polish decides convergence by the Newton decrement
         as after IPOPT."""
@@ -1144,14 +1149,9 @@ def _result(ts, ship, case, nlp, w, solver, data, priors, start_info, notes):
     free = nlp.free
     iz = np.flatnonzero(nlp.kinds == "z")
     z = w[iz]
-    theta = nlp.mean + nlp.std * z
     # IPOPT relaxes bounds by ~1e-8 (bound_relax_factor): put a value that sits on its
     # bound back inside, so the parameter set accepts it
-    for k, n in enumerate(free):
-        par = ship.params[n]
-        lo = -np.inf if par.lo is None else par.lo
-        hi = np.inf if par.hi is None else par.hi
-        theta[k] = min(max(theta[k], lo), hi)
+    theta = np.clip(nlp.mean + nlp.std * z, *_theta_bounds(ship, free))
     at_bound = []
     for k, n in enumerate(free):
         par = ship.params[n]

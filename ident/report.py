@@ -22,37 +22,46 @@ import numpy as np
 
 from .errors import ShipidentError, UserError
 
-#: the usual acceptance of a least-squares fit (with no residual beyond 3 sigma): the data
-#: reproduced within their sigmas; issue 6 asks it of the catamaran
-CHI2_PER_DOF_MAX = 2.0
+#: The usual acceptance of a least-squares fit, the data reproduced within their sigmas:
+#: chi-square per effective dof at most 2 and no residual beyond 3 sigma. A trial file's
+#: fit.targets (fit.json "targets") replace these and may add within_pct.
+ACCEPTANCE = {"chi2_per_dof": 2.0, "max_abs_z": 3.0}
 #: How the report names the solver that ran (FitResult.solver["method"]).
 SOLVER_NAMES = {"ipopt": "IPOPT", "least_squares": "scipy least-squares"}
 
 
 def target_checks(rec):
-    """[(sentence, met)] for the trial file's acceptance targets (fit.json "targets", from
-    fit.targets: chi2_per_dof, max_abs_z, within_pct), each naming what misses it."""
-    targets, out = rec.get("targets") or {}, []
+    """[(key, sentence, met)] for ACCEPTANCE with the trial file's targets over it (keys of
+    ident.trials.FIT_TARGETS), each sentence naming what misses; a trial file's own value
+    is called its target, the default the acceptance."""
+    own = rec.get("targets") or {}
+    targets = dict(ACCEPTANCE, **own)
     res = [r for r in rec.get("residuals", []) if r.get("z") is not None]
     chi2, dof = rec.get("chi2"), rec.get("dof_effective")
-    if "chi2_per_dof" in targets and chi2 is not None and dof:
-        lim, val = targets["chi2_per_dof"], chi2 / dof
-        text = (f"Target: chi-square per effective dof at most {lim:g}: {val:.3g}, "
-                f"{'met' if val <= lim else 'MISSED'}.")
-        out.append((text, val <= lim))
-    if "max_abs_z" in targets and res:
-        lim = targets["max_abs_z"]
+
+    def bound(key):
+        return f"{'target' if key in own else 'acceptance'} at most {targets[key]:g}"
+
+    out = []
+    if chi2 is not None and dof:
+        val = chi2 / dof
+        met = val <= targets["chi2_per_dof"]
+        text = (f"Chi-square per effective dof {val:.3g} "
+                f"({bound('chi2_per_dof')}: {'met' if met else 'MISSED'}).")
+        out.append(("chi2_per_dof", text, met))
+    if res:
         worst = max(abs(r["z"]) for r in res)
-        beyond = [_label(r) for r in res if abs(r["z"]) > lim]
-        out.append((f"Target: no residual beyond {lim:g} sigma: largest {worst:.3g}, "
-                    + ("met." if not beyond else f"MISSED ({', '.join(beyond)})."), not beyond))
+        beyond = [_label(r) for r in res if abs(r["z"]) > targets["max_abs_z"]]
+        out.append(("max_abs_z", f"Largest residual {worst:.3g} sigma ({bound('max_abs_z')}: "
+                    + ("met)." if not beyond else f"MISSED: {', '.join(beyond)})."), not beyond))
     if "within_pct" in targets:
         lim = targets["within_pct"]
         rel = [(r, 100.0 * (r["fitted"] - r["measured"]) / r["measured"])
                for r in rec.get("residuals", []) if r.get("measured")]
         miss = [f"{_label(r)} {d:+.1f} %" for r, d in rel if abs(d) > lim]
-        out.append((f"Target: every fitted value within {lim:g} % of its measurement: "
-                    + ("met." if not miss else f"MISSED ({', '.join(miss)})."), not miss))
+        text = (f"Every fitted value within {lim:g} % of its measurement (target): "
+                + ("met." if not miss else f"MISSED ({', '.join(miss)})."))
+        out.append(("within_pct", text, not miss))
     return out
 
 
@@ -139,21 +148,13 @@ def write_report(rec, out_dir):
     und = rec.get("identifiability", {}).get("unidentifiable", [])
     dof = rec.get("dof_effective")
     chi2 = rec.get("chi2")
-    if success and chi2 is not None and dof:
-        # the usual acceptance of a least-squares fit: the data reproduced within their sigmas
-        n_out = sum(1 for r in rec.get("residuals", []) if r.get("z") is not None
-                    and abs(r["z"]) > 3)
-        good = chi2 / dof <= CHI2_PER_DOF_MAX and n_out == 0
-        verdict += (f"<p class='{'ok' if good else 'bad'}'>"
-                    + _esc(f"Goodness of fit: chi-square per effective dof {chi2 / dof:.3g} "
-                           f"(acceptance at most {CHI2_PER_DOF_MAX:g}: "
-                           f"{'met' if chi2 / dof <= CHI2_PER_DOF_MAX else 'MISSED'}), "
-                           f"{n_out} residual(s) beyond 3 sigma"
-                           + ("" if good else "; the model does not reproduce the data "
-                              "within their sigmas, so its predictions carry a model error "
-                              "the bands below do not contain")) + ".</p>")
-    for text, met in target_checks(rec) if success else []:
+    checks = target_checks(rec) if success else []
+    for _, text, met in checks:
         verdict += f"<p class='{'ok' if met else 'bad'}'>" + _esc(text) + "</p>"
+    if any(not met for key, _, met in checks if key in ACCEPTANCE):
+        verdict += ("<p class='bad'>The model does not reproduce the data within their "
+                    "sigmas, so its predictions carry a model error the bands below do not "
+                    "contain.</p>")
     summary = [
         ("trial set", _esc(rec.get("trialset"))), ("ship", _esc(rec.get("ship"))),
         ("case", _esc(rec.get("case"))), ("free parameters", _esc(", ".join(free))),

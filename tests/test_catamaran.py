@@ -429,6 +429,10 @@ def test_prior_fast_zigzag_overshoots_too_large_without_speed_dependence(ship, t
     quick = ship.with_params(jet_slew_rate=5.0, jet_tau=0.05)
     runs = [simulate(quick, "zigzag:30/30,n=5", conditions={"rpm": rpm})
             for rpm in ("1940/1940", "1000/1000")]
+    # what breaks exact similarity: the friction line's Reynolds number (the resistance
+    # coefficient differs by a few % between the speeds) and the nozzle's finite 0.05 s lag;
+    # measured 0.02 % on the speed ratio and 4 % on the overshoots; tolerances 3 % and 1.5
+    # times the measured 4 %
     assert runs[0].u0 / runs[1].u0 == pytest.approx(1940 / 1000, rel=0.03)
     for f, s in zip(*(r.metrics["overshoot_deg"] for r in runs)):
         assert f == pytest.approx(s, rel=0.06)

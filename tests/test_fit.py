@@ -323,7 +323,7 @@ def test_the_same_fit_twice_in_one_process_is_the_same(twin_file):
     """Reproducibility: the convex start's QP is cached per shape, and its solver must not
     start from the previous fit's solution (it did: the catamaran's repeated fit took 65, 73
     and 58 iterations)."""
-    kw = dict(free=["N_r", "Y_v", "N_v"], kinds=["simulation"], prior_weight=1.0)
+    kw = {"free": ["N_r", "Y_v", "N_v"], "kinds": ["simulation"], "prior_weight": 1.0}
     a, b = fit(twin_file, **kw), fit(twin_file, **kw)
     assert a.start["objective_after"] == b.start["objective_after"]
     assert a.values() == b.values() and a.solver["iterations"] == b.solver["iterations"]

@@ -103,8 +103,8 @@ def test_report_says_when_a_speed_dependent_derivative_changes_sign(fit_dir, tmp
 
 
 def test_report_checks_the_trial_files_targets(fit_dir, tmp_path):
-    """fit.targets (in fit.json as "targets") are each checked in the verdict, met or MISSED,
-    naming every residual that misses."""
+    """fit.targets (in fit.json as "targets") replace the usual acceptance and may add
+    within_pct; the verdict checks each once, met or MISSED, naming every value that misses."""
     import json
     from pathlib import Path
 
@@ -112,14 +112,19 @@ def test_report_checks_the_trial_files_targets(fit_dir, tmp_path):
 
     rec = json.loads((fit_dir / "fit.json").read_text())
     assert rec["targets"] == {}
-    assert target_checks(rec) == []
+    assert [(k, met) for k, _, met in target_checks(rec)] == [("chi2_per_dof", True),
+                                                              ("max_abs_z", True)]
     worst = max(rec["residuals"], key=lambda r: abs(r["fitted"] - r["measured"]) / r["measured"])
     off = 100 * abs(worst["fitted"] - worst["measured"]) / worst["measured"]
-    rec["targets"] = {"chi2_per_dof": 1e-9, "max_abs_z": 1e3, "within_pct": 0.5 * off}
+    assert off > 0
+    rec["targets"] = {"chi2_per_dof": 1e-9, "within_pct": 0.5 * off}
     checks = target_checks(rec)
-    assert [met for _, met in checks] == [False, True, False]
-    assert worst["trial"] in checks[2][0] and "MISSED" in checks[2][0]
+    assert [met for _, _, met in checks] == [False, True, False]
+    assert "target at most 1e-09: MISSED" in checks[0][1]
+    assert "acceptance at most 3: met" in checks[1][1]  # not in the file: the default
+    assert worst["trial"] in checks[2][1] and "MISSED" in checks[2][1]
     page = Path(write_report(rec, str(tmp_path / "t"))).read_text()
-    assert "Target: every fitted value within" in page and "Target: no residual beyond" in page
+    assert page.count("Chi-square per effective dof") == 1 and "model error" in page
+    assert "Every fitted value within" in page
     rec["targets"] = {"within_pct": 2 * off}
-    assert target_checks(rec)[0][1] is True
+    assert target_checks(rec)[2][2] is True
