@@ -37,12 +37,12 @@ import time
 import numpy as np
 from scipy.optimize import least_squares
 
-import ident.simulate as S
-from ident.errors import ShipidentError
-from ident.fit import fit, forward_objective, priors_for, select_data
-from ident.synth import synth_trialset, write_synth
-from ident.trials import load_trialset
-from models import load_ship
+import shipident.simulation as S
+from shipident.errors import ShipidentError
+from shipident.fit import fit, forward_objective, priors_for, select_data
+from shipident.ships import load_ship
+from shipident.synth import synth_trialset, write_synth
+from shipident.trials import load_trialset
 
 FREE = ["Y_v", "Y_r", "N_v", "N_r", "N_rrr", "m_y"]
 FACTORS = {"Y_v": 1.2, "Y_r": 0.8, "N_v": 1.25, "N_r": 0.75, "N_rrr": 1.3, "m_y": 0.8}

@@ -22,9 +22,9 @@ import statistics
 import sys
 import time
 
-from ident.errors import ShipidentError
-from ident.fit import fit
-from ident.trials import load_trialset
+from shipident.errors import ShipidentError
+from shipident.fit import fit
+from shipident.trials import load_trialset
 
 
 def run(ts, forward):

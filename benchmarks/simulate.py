@@ -18,10 +18,10 @@ import time
 import numpy as np
 import pandas as pd
 
-from ident.metrics import compute_metrics
-from ident.simulate import simulate, simulate_many
-from ident.specs import parse_spec
-from models import load_ship
+from shipident.metrics import compute_metrics
+from shipident.ships import load_ship
+from shipident.simulation import simulate, simulate_many
+from shipident.specs import parse_spec
 
 DEG = math.pi / 180
 

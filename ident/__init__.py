@@ -1,18 +1,24 @@
 """shipident: differentiable ship manoeuvring models identified from sea-trial tables.
 
-`ident` holds manoeuvres, simulation, identification, reports and the command line; ship
-physics lives in the sibling package `models`. Heavy imports (casadi) happen on first use.
+The public API (the contract's Python section)::
+
+    import shipident
+    ship = shipident.load_ship("kvlcc2_l7")
+    result = shipident.simulate(ship, "turn:35", u0=1.0)
+    result.metrics["tactical_diameter_m"], result.to_pandas(), result.plot()
+    shipident.synth("kvlcc2_l7", ["turn:35", "zigzag:20/20"], overrides={"N_r": -0.04},
+                    out="twin.yaml")
+
+Layers, each importing only those below (ARCHITECTURE.md): errors and units; `shipident.models`
+(physics only); manoeuvres; data (trial files, ships from their particulars); simulation;
+identification; reporting; the command line (`shipident.cli`).
 """
 
 __version__ = "0.1.0"
 
-_LAZY = {"simulate": "ident.simulate", "simulate_many": "ident.simulate"}
+from .api import load_ship, simulate, synth  # noqa: E402  (after __version__: cli reads it)
+from .errors import ManoeuvreError, ShipidentError, SolveError, UserError  # noqa: E402
+from .simulation import SimulationResult  # noqa: E402
 
-
-def __getattr__(name):
-    if name in _LAZY:
-        import importlib
-
-        module = importlib.import_module(_LAZY[name])
-        return module if name == "simulate" else getattr(module, name)
-    raise AttributeError(f"module 'ident' has no attribute {name!r}")
+__all__ = ["load_ship", "simulate", "synth", "SimulationResult", "ShipidentError", "UserError",
+           "ManoeuvreError", "SolveError", "__version__"]

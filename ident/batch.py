@@ -1,6 +1,6 @@
 """Batches of manoeuvres: `simulate_many`.
 
-Each run goes through the same phase chain, integrator and metrics as `ident.simulate`, so a
+Each run goes through the same phase chain, integrator and metrics as `shipident.simulation`, so a
 batch row equals the single run exactly. Large batches are split over worker processes (one
 per core, forked so they inherit the compiled integrator). CasADi's `map(..., "thread")` over
 the compiled sweep was measured first and gave no gain on these two-core machines (3.4 us
@@ -16,7 +16,7 @@ import warnings
 import pandas as pd
 
 from .errors import ShipidentError
-from .simulate import _resolve_ship, simulate
+from .simulation import _resolve_ship, simulate
 
 #: below this many runs a worker pool costs more than it saves
 PARALLEL_MIN_RUNS = 64
@@ -40,7 +40,7 @@ def _run_range(bounds):
 
 
 def simulate_batch(ship, runs, case=None, processes=None):
-    """See `ident.simulate.simulate_many`. `processes`: worker processes (default: one per core
+    """See `shipident.simulation.simulate_many`. `processes`: worker processes (default: one per core
     for batches of at least PARALLEL_MIN_RUNS runs, else none)."""
     ship = _resolve_ship(ship, case)
     runs = [{"manoeuvre": r} if isinstance(r, str) else dict(r) for r in runs]
@@ -56,7 +56,7 @@ def simulate_batch(ship, runs, case=None, processes=None):
             out = _run_range((0, len(runs)))
         else:
             # Build the integrator before forking, so every worker inherits the compiled code.
-            from .simulate import Integrator
+            from .simulation import Integrator
 
             Integrator.of(ship)
             step = -(-len(runs) // processes)

@@ -1,4 +1,4 @@
-"""The `shipident` command line (../shared/CONTRACT.md).
+"""The `shipident` command line (docs/cli.md: the command-line and JSON contract).
 
 Every error a user can cause ends in one line on stderr and the contract's exit code; a
 traceback here is a bug.
@@ -8,6 +8,7 @@ import argparse
 import math
 import sys
 
+from . import __version__
 from .errors import ShipidentError, UserError
 
 
@@ -138,7 +139,7 @@ def overrides_from_args(args):
 
 
 def cmd_ships(args):
-    from models import known_ships, load_ship
+    from .ships import known_ships, load_ship
 
     rows = []
     for name in known_ships():
@@ -154,7 +155,7 @@ def cmd_ships(args):
 
 
 def cmd_params(args):
-    from models import load_ship
+    from .ships import load_ship
 
     ship = load_ship(args.ship, case=args.case)
     records = ship.params.to_records()
@@ -174,7 +175,7 @@ def _throttle_text(result):
 
 
 def cmd_simulate(args):
-    from .simulate import simulate
+    from .simulation import simulate
 
     cond = conditions_from_args(args)
     result = simulate(args.ship, args.manoeuvre, case=args.case, conditions=cond,
@@ -221,7 +222,7 @@ def _command(args):
 
 
 def fit_options(args):
-    """The keyword arguments of ident.fit.fit from the shared fit options."""
+    """The keyword arguments of shipident.fit.fit from the shared fit options."""
     if args.prior_weight is not None:
         try:
             weight = float(args.prior_weight)
@@ -381,10 +382,9 @@ def cmd_synth(args):
 
 
 def cmd_compare(args):
-    from models import load_ship
-
     from .compare import compare_trialset
     from .errors import ManoeuvreError
+    from .ships import load_ship
     from .trials import load_trialset
 
     ts = load_trialset(args.trialset)
@@ -495,8 +495,8 @@ def add_fit_options(p):
 
 def build_parser():
     parser = _Parser(prog="shipident", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"shipident {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
-    sub.required = True
 
     trials = sub.add_parser("trials", help="trial sets shipped in trialdata/")
     tsub = trials.add_subparsers(dest="trials_command", parser_class=_Parser)
@@ -584,7 +584,13 @@ def main(argv=None):
     """Entry point of `shipident`; returns the process exit code."""
     try:
         argv = list(sys.argv[1:] if argv is None else argv)
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        if not argv:  # a bare `shipident` shows what it can do
+            parser.print_help()
+            return 0
+        args = parser.parse_args(argv)
+        if getattr(args, "func", None) is None:
+            parser.error("name a command")
         args.argv = argv
         return args.func(args) or 0
     except ShipidentError as exc:

@@ -4,7 +4,7 @@ quantity (CONTRACT.md: the `trials show` records with `model`, `model_std`, `dif
 import numpy as np
 
 from .errors import ShipidentError
-from .simulate import simulate
+from .simulation import simulate
 
 CHANGE_SIGNIFICANT = 0.05  # a file change below 5 % is not scored
 CHANGE_TOLERANCE = 0.5  # a scored change must have the file's sign and be within +/-50 % of it

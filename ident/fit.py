@@ -1,5 +1,5 @@
 """Maximum a-posteriori fit of model parameters to trial tables by multi-phase direct
-multiple shooting (ident.shooting) and IPOPT. Trials listed as forward are fitted by forward
+multiple shooting (shipident.shooting) and IPOPT. Trials listed as forward are fitted by forward
 simulation inside the same NLP (`_Forward`); when every trial is, the problem has no states
 and is solved as bounded least squares (`_NLP.solve_least_squares`). A reduced-space Newton
 polish (`_NLP.polish`) finishes or confirms convergence where the solver stopped short.
@@ -40,9 +40,18 @@ import scipy.sparse.linalg as spla
 
 from .errors import ManoeuvreError, SolveError, UserError
 from .registry import METRICS, default_sigma
-from .shooting import FITTABLE, M_SUB, TAU_MAX, TAU_MIN, TRACK, approach_speed_free, \
-    boundary_function, interval_functions, prepare_trial
-from .simulate import prepare, run_setup, simulate
+from .shooting import (
+    FITTABLE,
+    M_SUB,
+    TAU_MAX,
+    TAU_MIN,
+    TRACK,
+    approach_speed_free,
+    boundary_function,
+    interval_functions,
+    prepare_trial,
+)
+from .simulation import prepare, run_setup, simulate
 
 IDENT_THRESHOLD = 0.1  # singular value (data sigma per prior std) below which a direction is undetermined
 PRIOR_REL = 0.3  # default prior std: 30 % of the nominal value ...
@@ -1060,8 +1069,7 @@ def fit(trialset, free=None, prior_weight=1.0, only=None, exclude=None, case=Non
     raises UserError for bad input, ManoeuvreError when a trial's events do not occur at the
     start, SolveError when neither IPOPT nor the polish after it (`_NLP.polish`) converges.
     """
-    from models import load_ship
-
+    from .ships import load_ship
     from .trials import TrialSet, load_trialset
 
     ts = trialset if isinstance(trialset, TrialSet) else load_trialset(trialset)
@@ -1277,12 +1285,12 @@ def sign_changes(verification):
 
 def speed_dependence(ship, runs):
     """{NAME: record} for every derivative of `ship` made a function of the Froude number
-    (models.empirical.speed_dependent) with a non-zero coefficient: the Froude range the
+    (shipident.models.empirical.speed_dependent) with a non-zero coefficient: the Froude range the
     simulated `runs` cover (rows above SPEED_RANGE_FLOOR of each run's largest speed) and the
     range of NAME's speed factor there. A factor that reaches zero means the derivative
     changes sign within the fitted trials: for a damping or stability derivative that is not
     physical, and says the polynomial has been fitted beyond what it can stand for."""
-    from models.empirical import G, speed_factor
+    from shipident.models.empirical import G, speed_factor
 
     fn_ref = ship.const.get("Fn_ref")
     hulls = [getattr(c, "hull", c) for c in ship.components]

@@ -1,5 +1,5 @@
 """Manoeuvre protocols as data: a chain of phases, each with constant control orders and an
-event that ends it. The forward simulator (`ident.simulate`) and the multiple-shooting
+event that ends it. The forward simulator (`shipident.simulation`) and the multiple-shooting
 transcription read the same objects, so a zig-zag means the same thing in a prediction and in
 a fit.
 
@@ -13,32 +13,9 @@ import math
 from dataclasses import dataclass, field
 
 from .errors import UserError
+from .models.operation import Event
 
 DEG = math.pi / 180.0
-
-
-@dataclass(frozen=True)
-class Event:
-    """The end of a phase: `expr` crosses `level` in `direction` (+1 upward, -1 downward).
-
-    `expr` is a state name (`psi`, `r`, `u`, `x0`, ...) or `U` (speed through the water,
-    sqrt(u^2 + v^2)); `level` is in SI units (rad, rad/s, m/s, m). `of_final`, when set, says
-    the level is that fraction of the steady final speed (an acceleration), so a fit can move
-    the level with the parameters that set the final speed.
-    """
-
-    name: str
-    expr: str
-    level: float
-    direction: int
-    of_final: float | None = None
-
-    def describe(self):
-        unit = {"psi": "deg", "r": "deg/s"}.get(self.expr)
-        level = self.level / DEG if unit else self.level
-        unit = unit or {"x0": "m", "U": "m/s", "u": "m/s"}.get(self.expr, "")
-        word = "rises to" if self.direction > 0 else "falls to"
-        return f"{self.expr} {word} {level:.6g} {unit}".strip()
 
 
 @dataclass(frozen=True)

@@ -5,11 +5,11 @@ steps, a numpy scan of the chunk for the event, the Illinois refinement's calls 
 the steps of a chunk computed past its event. This driver does the same work in C, in one call
 for all phases of a manoeuvre: it steps the RK4 step of the CasADi-generated source (compiled
 into the same library as `Integrator.step`), tests the event after every step, refines a
-crossing by the Illinois method exactly as `ident.simulate.illinois` does, and writes one row
+crossing by the Illinois method exactly as `shipident.simulation.illinois` does, and writes one row
 (t, x) per step and per event. The step is split (`functions`) so that its parameter-only part
 is computed once per phase, with the environment terms dropped in calm water; the split
 performs the same floating-point operations as the plain step. The Python path in
-`ident.simulate._Run` remains for machines without a C compiler; tests/test_simulate.py
+`shipident.simulation._Run` remains for machines without a C compiler; tests/test_simulate.py
 checks that both give the same rows.
 
 Input buffer (float64), in this order: x0 [nx], p [np], e [ne], h, t0, the event tolerance
@@ -63,7 +63,7 @@ static void si_pre_step(int calm, const double* u, const double* p, const double
   if (calm) si_pre_calm(arg, res, iw, w, 0); else si_pre(arg, res, iw, w, 0);
 }}
 
-/* Illinois regula falsi on theta in [0, 1], as ident.simulate.illinois; xb holds the state at
+/* Illinois regula falsi on theta in [0, 1], as shipident.simulation.illinois; xb holds the state at
    theta = 1 on entry and the state at the returned theta on exit. */
 static double si_refine(int calm, const double* xk, const double* u, const double* p,
                         const double* e, double h, const double* ev, double ga, double gb,
@@ -145,7 +145,7 @@ def functions(step):
     `si_core(x, z) -> x_next`, the rest (casadi.extract_parametric: the same operations on the
     same values, so z is computed once per phase and the step is unchanged); and the same pair
     with e = 0 substituted (`si_pre_calm`, `si_core_calm`; no current, wind or waves and the
-    default depth, `ident.simulate._env_vector`): CasADi folds the terms that vanish there
+    default depth, `shipident.simulation._env_vector`): CasADi folds the terms that vanish there
     (x * 0 -> 0, x + 0 -> x), 14 % of the step's operations for KVLCC2 L7, and the step is
     the general one evaluated at e = 0."""
     x, u, p, e, h = (ca.SX.sym(n, step.size1_in(i)) for i, n in enumerate("xupeh"))

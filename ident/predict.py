@@ -10,7 +10,7 @@ import numpy as np
 
 from .errors import ShipidentError, UserError
 from .fit import sign_changes
-from .simulate import simulate
+from .simulation import simulate
 
 FD_STEP = 1e-3  # central-difference step, in units of each parameter's posterior std
 
@@ -44,7 +44,7 @@ class FittedModel:
         estimates and the estimates carry what the retrofit changes; the covariance scales
         with the same ratios. A parameter whose fitted-case prior is zero is carried over
         as a difference instead."""
-        from models import load_ship
+        from .ships import load_ship
 
         self.rec = rec
         fit_case = rec.get("case")

@@ -32,7 +32,7 @@ SOLVER_NAMES = {"ipopt": "IPOPT", "least_squares": "scipy least-squares"}
 
 def target_checks(rec):
     """[(key, sentence, met)] for ACCEPTANCE with the trial file's targets over it (keys of
-    ident.trials.FIT_TARGETS), each sentence naming what misses; a trial file's own value
+    shipident.trials.FIT_TARGETS), each sentence naming what misses; a trial file's own value
     is called its target, the default the acceptance."""
     own = rec.get("targets") or {}
     targets = dict(ACCEPTANCE, **own)
@@ -439,7 +439,7 @@ def _offdesign(ts, rec, model, fitted_ids):
 
 def _case_changes(ts, rec, preds):
     """Each other case's change from the fitted case, model beside file (HERSO's retrofits:
-    seed 002 Tables 3-4), scored as `ident.compare.case_changes` defines."""
+    seed 002 Tables 3-4), scored as `shipident.compare.case_changes` defines."""
     from .compare import (
         CHANGE_SCORED,
         CHANGE_SIGNIFICANT,
@@ -472,7 +472,7 @@ def _simulated_sections(rec, fig_dir, figures):
     from .imo import applicability, imo_criteria
     from .plots import plot_simulation
     from .predict import FittedModel
-    from .simulate import simulate
+    from .simulation import simulate
     from .trials import load_trialset
 
     try:

@@ -12,7 +12,7 @@ import casadi as ca
 import numpy as np
 
 from .errors import UserError
-from .simulate import Integrator, prepare
+from .simulation import Integrator, prepare
 
 _EXPR = {"x0": "x0", "y0": "y0", "psi": "psi", "u": "u", "v": "v", "r": "r"}
 
@@ -29,7 +29,7 @@ def first_event_gradient(ship, manoeuvre, quantity, names, u0, rps, **kw):
     ship = setup.ship
     integ = Integrator.of(ship)
     phase = setup.protocol.phases[0]
-    from .simulate import _Run
+    from .simulation import _Run
 
     run = _Run(ship, integ, setup.p, setup.e, setup.u_base, setup.h)
     run.phase(setup.x0.copy(), 0.0, phase)

@@ -26,7 +26,7 @@ import numpy as np
 
 from .errors import UserError
 from .manoeuvres import DEG
-from .simulate import Integrator, _compile, _Run, prepare, run_setup
+from .simulation import Integrator, _compile, _Run, prepare, run_setup
 
 # RK4 sub-steps per shooting interval. The Jacobian work is per sub-step whatever M_SUB is;
 # on the fit benchmark 8 halves the node count of 4 (IPOPT's linear algebra, the NLP's
@@ -139,8 +139,8 @@ def interval_functions(rhs, free, m_sub=M_SUB, track=True):
 class TrialShooting:
     """The multiple-shooting stages of one trial, built around a forward simulation."""
 
-    trial: object  # ident.trials.Trial
-    setup: object  # ident.simulate.RunSetup at the starting parameters
+    trial: object  # shipident.trials.Trial
+    setup: object  # shipident.simulation.RunSetup at the starting parameters
     sim: object  # SimulationResult at the starting parameters
     side: int
     T0: np.ndarray  # initial-guess phase durations (s)
@@ -219,7 +219,7 @@ def boundary_quantities(spec, side, ends, cum_t, U0, L, names, track=True):
     ends[j]: (augmented) state vector at the end of phase j (casadi or numpy); cum_t[j]: the
     time at that end (s); names: the ship's state names; track: whether the track length is
     a last state (else the TRACK quantities are left out). Returns {quantity: expression or
-    list of expressions}, in registry units; the same definitions as ident.metrics (distances
+    list of expressions}, in registry units; the same definitions as shipident.metrics (distances
     and angles as magnitudes through the known turn side).
     """
     i = {n: k for k, n in enumerate(names)}

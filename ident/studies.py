@@ -74,7 +74,7 @@ def leave_one_out(trialset, free=None, prior_weight=1.0, case=None, kinds=None, 
                   exclude=None, progress=None):
     """Refit without each fitted trial in turn and predict it (see the module docstring).
 
-    Options as `ident.fit.fit`. progress: a function of one line of text, called per refit.
+    Options as `shipident.fit.fit`. progress: a function of one line of text, called per refit.
     Returns a JSON-ready dict: `refits` (one per left-out trial: success, chi2, dof, values, or
     the error), `predictions` (one row per left-out measured value: measured, sigma, predicted,
     std, z) and `summary` (count, rms and max |z|, how many beyond Z_FAIL, refits that failed).
@@ -190,9 +190,8 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
     """
     import tempfile
 
-    from models.ships import build_ship
-
-    from .trials import load_trialset, substituted
+    from .ships import build_ship_from
+    from .trials import load_trialset
 
     ts = load_trialset(trialset)
     if not vary:
@@ -224,9 +223,8 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
                 res = _fit(trialset, options)
                 entry["start"] = "prior"
             else:
-                with substituted(ts.name, path):
-                    ship = build_ship(ts.ship, case)
-                    res, entry["start"] = _refit(path, options, nominal, ship=ship)
+                ship = build_ship_from(load_trialset(path), case)
+                res, entry["start"] = _refit(path, options, nominal, ship=ship)
         except ShipidentError as exc:
             entry.update(success=False, error=str(exc))
             if progress:

@@ -9,7 +9,7 @@ import yaml
 
 from .errors import UserError
 from .registry import METRICS, PRODUCES
-from .simulate import simulate
+from .simulation import simulate
 from .trials import load_trialset, resolve
 
 _UNITS = {"m": "m", "s": "s", "deg": "deg", "%": "%", "m/s": "m/s", "-": "-"}
@@ -28,7 +28,7 @@ def synth_trialset(ship_name, manoeuvres, conditions=None, overrides=None, name=
     the particulars); per_manoeuvre: a list of condition mappings, one per manoeuvre,
     overriding `conditions`.
     """
-    from models import load_ship
+    from .ships import load_ship
 
     ship = ship or load_ship(ship_name, case=case)
     base = load_trialset(ship_name)

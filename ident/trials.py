@@ -6,8 +6,6 @@ else escapes `load_trialset` for any document, however malformed (a hypothesis t
 random and mutated documents).
 """
 
-import contextlib
-import contextvars
 import math
 import re
 from dataclasses import dataclass, field
@@ -126,7 +124,7 @@ class TrialSet:
 
 
 def _trialdata_dir():
-    return resources.files("trialdata")
+    return resources.files("shipident.trialdata")
 
 
 def list_trialsets():
@@ -134,30 +132,9 @@ def list_trialsets():
     return sorted(p.name[:-5] for p in _trialdata_dir().iterdir() if p.name.endswith(".yaml"))
 
 
-# name -> path of a variant file that stands in for the shipped set (see `substituted`)
-_SUBSTITUTES = contextvars.ContextVar("trialset_substitutes", default=None)
-
-
-@contextlib.contextmanager
-def substituted(name, path):
-    """While active, the shipped trial set `name` resolves to the file `path` instead.
-
-    Ship builders read their particulars from their trial set by name; a sensitivity study
-    (assumed length +10 %, say) writes a variant file and builds the ship inside this context,
-    so every builder sees the variant without a second code path of its own."""
-    token = _SUBSTITUTES.set({**(_SUBSTITUTES.get() or {}), str(name): Path(str(path))})
-    try:
-        yield
-    finally:
-        _SUBSTITUTES.reset(token)
-
-
 def resolve(name_or_path):
     """Path of a shipped trial set by name, or of a YAML file by path; UserError otherwise."""
     text = str(name_or_path)
-    substitutes = _SUBSTITUTES.get() or {}
-    if text in substitutes:
-        return substitutes[text]
     if text.endswith((".yaml", ".yml")) or "/" in text or "\\" in text:
         path = Path(text)
         if not path.is_file():

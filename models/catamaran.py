@@ -23,16 +23,16 @@ is assembled from the project's components, each with its own source:
   which disagree by factors 1.7 (Y'_v) to 4.9 (N'_r). Surge terms X'_vv, X'_vr, X'_rr, which
   neither gives: the regressions of Yoshimura & Masumoto (2012, see YOSHIMURA) per demihull,
   summed (with the pooled m'_y). The linear derivatives Y_v, Y_r, N_v, N_r are functions of
-  the Froude number (`models.empirical.speed_dependent`, nominal coefficients 0, reference Fn
+  the Froude number (`shipident.models.empirical.speed_dependent`, nominal coefficients 0, reference Fn
   at the assumed 22 kn), the seed's "amended as functions of speed", for a fit to adjust; in
   the exponential form (SPEED_FORM), so that a fit cannot reverse a derivative's sign.
-  The hull is wrapped in `models.environment.ShallowWaterHull` (demihull B and Cb) so that
+  The hull is wrapped in `shipident.models.environment.ShallowWaterHull` (demihull B and Cb) so that
   `--depth` works; `depth_validity` flags depths and speeds outside the corrections' range.
-* propulsion: `CatamaranWaterjets` = `models.waterjet.Waterjets(2, helm=True)` (momentum-flux
+* propulsion: `CatamaranWaterjets` = `shipident.models.waterjet.Waterjets(2, helm=True)` (momentum-flux
   jets with reversing buckets, `catamaran_waterjet_parameters`), whose steady initial state
   follows the ordered rpm (see the class).
-* environment: `IsherwoodWind` and `WaveDrift` (models.environment) on the overall beam; the
-  uniform current is handled by models.ship.flow.
+* environment: `IsherwoodWind` and `WaveDrift` (shipident.models.environment) on the overall beam; the
+  uniform current is handled by shipident.models.ship.flow.
 * added masses: Soding's m_x for two demihulls; m_y, J_z pooled from Clarke et al. (1983) for
   two demihulls (J_z with the demihulls' surge added mass at their lateral offsets,
   `clarke_added_masses`) and the DC372 acceleration derivatives (see the hull).
@@ -72,7 +72,7 @@ bare DC372 hull in 3.3 L (course-unstable: -3.39, +1.04); the pooled prior, 8.7 
 slightly unstable (-2.55, +0.15), and its turns are held by the cross-flow drag.
 
 Not modelled: the shallow-water factors of the added masses (ShallowWaterHull leaves
-shallow_m_y, shallow_J_z in ctx.vars, but models.ship.rigid_body reads m_y, J_z directly);
+shallow_m_y, shallow_J_z in ctx.vars, but shipident.models.ship.rigid_body reads m_y, J_z directly);
 hydrodynamic interference of the demihulls beyond their resistance at their own speeds (see
 CatamaranHull); the running trim and sinkage at speed; roll (the seed asks for 4 DOF).
 `--rudder-rate` changes only the helm record (the core state delta); the nozzles slew at
@@ -86,18 +86,31 @@ import math
 
 import casadi as ca
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from . import empirical as E
 from .empirical import SPEED_FORMS, speed_dependent, speed_dependent_parameters
-from .environment import (IsherwoodWind, ShallowWaterHull, WaveDrift, shallow_water_validity,
-                          wave_parameters, wind_parameters)
+from .environment import (
+    IsherwoodWind,
+    ShallowWaterHull,
+    WaveDrift,
+    shallow_water_validity,
+    wave_parameters,
+    wind_parameters,
+)
 from .mmg import smoothing_widths
-from .operation import Operation
+from .operation import Event, Operation
 from .parameters import Parameter, ParameterSet
 from .ship import Component, Ship
-from .waterjet import (ALLISON, CAT_C_R, CAT_FORM_FACTOR, RPM_FLOOR_WIDTH, Waterjets,
-                       catamaran_prior, catamaran_waterjet_parameters)
+from .waterjet import (
+    ALLISON,
+    CAT_C_R,
+    CAT_FORM_FACTOR,
+    RPM_FLOOR_WIDTH,
+    Waterjets,
+    catamaran_prior,
+    catamaran_waterjet_parameters,
+)
 
 KNOT = 1852.0 / 3600.0
 DEG = math.pi / 180.0
@@ -105,7 +118,7 @@ TRIAL_FILE = "trialdata/catamaran.yaml"
 
 #: Hull derivatives made functions of the Froude number (seed 000 Sec. 6).
 SPEED_DEPENDENT = ("Y_v", "Y_r", "N_v", "N_r")
-#: The form of their speed dependence (models.empirical.speed_factor): exponential, so that
+#: The form of their speed dependence (shipident.models.empirical.speed_factor): exponential, so that
 #: no derivative changes sign with speed. With the polynomial form the case-study fit
 #: (trialdata/catamaran.yaml) reached 2.58 chi2 per dof only with Y_v and N_r changing sign
 #: within the trials' Froude numbers, and its nine-parameter predecessor with N_v and N_r
@@ -113,7 +126,7 @@ SPEED_DEPENDENT = ("Y_v", "Y_r", "N_v", "N_r")
 SPEED_FORM = "exponential"
 
 #: Bucket position (0 up, 1 down) at which a 'buckets down' phase of a stop ends. The bucket
-#: servo (rate-limited tanh servo of models.waterjet) approaches 1 exponentially, with time
+#: servo (rate-limited tanh servo of shipident.models.waterjet) approaches 1 exponentially, with time
 #: constant jet_tau, over its last rate * jet_tau = 4 % of stroke; 99 % is reached jet_tau ln 4
 #: = 0.14 s into that tail. The last 1 % changes the jets' axial force by 1 % of
 #: (1 + eta_rev) J, which the next phase (buckets still ordered down) then adds.
@@ -148,13 +161,13 @@ CITATIONS = (
 def steady_engine_rpm(order, idle):
     """The engine rpm a `Waterjets` engine settles at for an rpm order: the order floored
     smoothly at idle, idle + soft_floor(order - idle, RPM_FLOOR_WIDTH) (the target of its
-    first-order lag; models.waterjet). Plain floats, rpm."""
+    first-order lag; shipident.models.waterjet). Plain floats, rpm."""
     x = order - idle
     return idle + 0.5 * (x + math.sqrt(x * x + RPM_FLOOR_WIDTH**2))
 
 
 class CatamaranWaterjets(Waterjets):
-    """`models.waterjet.Waterjets` whose steady straight-run state follows the controls.
+    """`shipident.models.waterjet.Waterjets` whose steady straight-run state follows the controls.
 
     `Waterjets.initial_values(ship, u0)` puts every engine at the self-propulsion rpm of u0,
     whatever rpm is ordered. `Ship.initial_state(u0, controls)` passes the control vector to a
@@ -181,7 +194,7 @@ class CatamaranWaterjets(Waterjets):
 
 
 class WaterjetOperation(Operation):
-    """How a ship with `n_jets` engine-driven waterjets is operated (models.operation).
+    """How a ship with `n_jets` engine-driven waterjets is operated (shipident.models.operation).
 
     throttle: the engine rpm orders rpm_1 .. rpm_n (rpm; set together to find a steady run).
     conditions: `rpm` only, per engine, port first (`--rpm 1940/600`: rpm_1 = 1940 port,
@@ -227,7 +240,7 @@ class WaterjetOperation(Operation):
 
     def throttle_value(self, values):
         """The port engine's revolutions per SECOND (rpm_1 / 60): reports print this number
-        as `n` in 1/s and store it as `rps` (ident.simulate, ident.cli)."""
+        as `n` in 1/s and store it as `rps` (shipident.simulate, shipident.cli)."""
         rpm = values.get(self.throttle[0])
         return None if rpm is None else rpm / 60.0
 
@@ -252,8 +265,6 @@ class WaterjetOperation(Operation):
         `crashstop` is `idle,reverse@rpm_max`. A sequence that never lowers the buckets cannot
         stop a waterjet ship (the jets push ahead even at idle): UserError.
         """
-        from ident.manoeuvres import Event
-
         if spec.kind == "crashstop":
             seq = (("idle", None), ("reverse", self.rpm_max))
         else:
@@ -304,7 +315,7 @@ class WaterjetOperation(Operation):
 #: Parameters of CatamaranHull (the speed-dependent ones add NAME_fn1, NAME_fn2).
 HULL_PARAMS = ("R_0", "X_vv", "X_vr", "X_rr", "Y_v", "Y_r", "N_v", "N_r", "C_cf")
 
-#: Strips of the cross-flow drag integral (models.empirical.cross_flow_integrals): 20, as
+#: Strips of the cross-flow drag integral (shipident.models.empirical.cross_flow_integrals): 20, as
 #: Fossen's crossFlowDrag; the pure-yaw moment is then 0.5 % below the exact integral.
 CF_STRIPS = 20
 
@@ -325,8 +336,8 @@ class CatamaranHull(Component):
       induction of two such surfaces (biplane interference at a gap of three spans) is a few
       per cent, inside the regressions' scatter (an assumption, not a measured value).
     * Nonlinear terms: the cross-flow drag of the demihulls' sections, strip theory
-      (Fossen 2021 Sec. 6.4; models.empirical.cross_flow_integrals), with Hoerner's 2-D drag
-      coefficient C_cf of a demihull section (models.empirical.hoerner_cross_flow_cd at
+      (Fossen 2021 Sec. 6.4; shipident.models.empirical.cross_flow_integrals), with Hoerner's 2-D drag
+      coefficient C_cf of a demihull section (shipident.models.empirical.hoerner_cross_flow_cd at
       B_demi/(2d)). The local lateral velocity v + x r is the same at both demihulls, so the
       two hulls give twice one hull's integral; the lee hull's shielding by the weather hull
       is neglected (at the drift angles of these trials, below 15 deg, the weather hull's
@@ -342,11 +353,11 @@ class CatamaranHull(Component):
       R'_0 (rho/2) L d U^2 exactly.
     * Surge cross terms X'_vv, X'_vr, X'_rr: as given by the parameter set (see there).
 
-    U is the regularised speed of models.ship.flow, v, u relative to the water; sgn(u) is
+    U is the regularised speed of shipident.models.ship.flow, v, u relative to the water; sgn(u) is
     u / sqrt(u^2 + U_eps^2) and |.| in the cross-flow integral is smoothed with width U_eps
-    (models.mmg.smooth_abs), so the forces are finite and smooth at rest and going astern.
+    (shipident.models.mmg.smooth_abs), so the forces are finite and smooth at rest and going astern.
     `speed_dependent`: names among Y_v, Y_r, N_v, N_r made functions of the Froude number by
-    models.empirical.speed_dependent (reference fn_ref, `speed_form` "polynomial" or
+    shipident.models.empirical.speed_dependent (reference fn_ref, `speed_form` "polynomial" or
     "exponential"; the built-in catamaran uses SPEED_FORM). Publishes X_H, Y_H, N_H, Fn and the
     cross-flow parts Y_cf, N_cf.
     """
@@ -431,7 +442,7 @@ def catamaran_lateral_parameters(L, b, d, Cb, mx_prime, clarke_masses, C_cf, whe
     Two estimates of the linear terms are pooled (`pooled`), because they disagree by more
     than either's own scatter and neither is clearly the better for the trial ship:
     * Clarke et al. (1983) for one demihull, summed over both (clarke_derivatives with half the
-      ship's m'_x each; clarke_masses = models.empirical.clarke_added_masses for two hulls):
+      ship's m'_x each; clarke_masses = shipident.models.empirical.clarke_added_masses for two hulls):
       its leading terms, pi (d/L)^2 (1, -1/2, 1/2, 1/4), are the slender-body lift of a plate of
       span 2d, which the slender demihull (L/B 13) is, but the regression comes from merchant
       monohulls at low Froude number (rigid free surface);
@@ -462,9 +473,9 @@ def catamaran_lateral_parameters(L, b, d, Cb, mx_prime, clarke_masses, C_cf, whe
     for key in ("Y_v", "Y_r", "N_v", "N_r", "m_y", "J_z"):
         a, bb = clarke[key], dc[key]
         mmg = " (plus this ship's m'_x for the MMG form)" if key == "Y_r" else ""
-        src = (f"pooled prior ({rule[a * bb > 0]}, models.catamaran.pooled) of two estimates: "
+        src = (f"pooled prior ({rule[a * bb > 0]}, shipident.models.catamaran.pooled) of two estimates: "
                f"{a:.4g} from {E.CLARKE}, one demihull of {where}, times 2 (no interference: "
-               f"models.catamaran.CatamaranHull){extra.get(key, '')}; and {bb:.4g}{mmg} for "
+               f"shipident.models.catamaran.CatamaranHull){extra.get(key, '')}; and {bb:.4g}{mmg} for "
                f"the Delft catamaran 372 from {DC372}")
         out.append(Parameter(key, pooled(a, bb), "-", *bounds.get(key, (None, None)), src,
                              desc[key]))
@@ -472,7 +483,7 @@ def catamaran_lateral_parameters(L, b, d, Cb, mx_prime, clarke_masses, C_cf, whe
         "C_cf", float(C_cf), "-", 0.0, None,
         f"{E.HOERNER}; 2-D coefficient of a demihull section of B/(2T) = {b / (2 * d):.2f} "
         f"({where}); as a v'|v'| term -2 C_cf it matches the DC372 static-drift cubic term at "
-        "v' = 0.2 (models.catamaran.catamaran_lateral_parameters)",
+        "v' = 0.2 (shipident.models.catamaran.catamaran_lateral_parameters)",
         "cross-flow drag coefficient of a demihull section (on its draught)"))
     return out
 
@@ -499,7 +510,7 @@ def yoshimura_surge(L, B, Cb, m_y_prime, x_G_prime=0.0, n_hulls=1):
     Check (KVLCC2, Cb 0.81, L/B 5.52, m'_y 0.223): X'_vv -0.011, X'_vr 0.023, X'_rr -0.0045
     against the MMG standard's tank values -0.040, 0.002, 0.011 (Yasukawa & Yoshimura 2015):
     X'_vr is near the tank value only with the m'_y term, which is why it is read as part of
-    the regression in the MMG motion equation of models.ship.rigid_body.
+    the regression in the MMG motion equation of shipident.models.ship.rigid_body.
     """
     c = Cb * B / L
     n = n_hulls
@@ -515,7 +526,7 @@ def catamaran_parameters(particular, where=TRIAL_FILE):
     P = Parameter
     parts = f"{where} Lpp_m, B_demi_m, T_m, displacement_t, rho_kg_m3"
     am = E.clarke_added_masses(L, b, d, Cb, vol, rho, n_hulls=2, hull_spacing=sep)
-    twin = ("; 2 demihulls summed without interaction (models.empirical.clarke_added_masses; "
+    twin = ("; 2 demihulls summed without interaction (shipident.models.empirical.clarke_added_masses; "
             "assumed treatment)")
     masses = [
         P("m_x", float(am["m_x"]), "-", 0.0, None, f"{E.SODING}; from {parts}{twin}",
@@ -543,7 +554,7 @@ def catamaran_parameters(particular, where=TRIAL_FILE):
     prior = catamaran_prior(particular)
     surge = [
         P("R_0", prior["R_0"], "-", 0.0, None,
-          f"assumed prior (models.waterjet.catamaran_prior): ITTC-1957 friction with "
+          f"assumed prior (shipident.models.waterjet.catamaran_prior): ITTC-1957 friction with "
           f"1 + k = {1 + CAT_FORM_FACTOR:g} and C_R = {CAT_C_R:g} for two demihulls at the assumed "
           f"{particular('speed_kn'):g} kn ({where} speed_kn), R = {prior['R'] / 1e3:.1f} kN "
           "made R'_0 = R / ((rho/2) L d U^2); the same estimate sets the jets' flow, so the "
@@ -563,7 +574,7 @@ def catamaran_parameters(particular, where=TRIAL_FILE):
           "assumed: 0.1 s, the jets' servo lag jet_tau: with Waterjets(helm=True) the core "
           "rudder state only records the helm order (no force reads it), and this keeps it "
           "beside the nozzles'; 2 tau_R bounds the simulator's step like jet_tau",
-          "time constant of the helm record (models.ship.rudder_servo) for small errors"),
+          "time constant of the helm record (shipident.models.ship.rudder_servo) for small errors"),
     ]
     jets = catamaran_waterjet_parameters(particular, where)
     wind = wind_parameters(
@@ -591,7 +602,7 @@ def catamaran_parameters(particular, where=TRIAL_FILE):
 # -- the ship ---------------------------------------------------------------------------------
 
 def depth_validity(ship, U, depth):
-    """`models.environment.shallow_water_validity` for this ship: whether a run at U (m/s) in
+    """`shipident.models.environment.shallow_water_validity` for this ship: whether a run at U (m/s) in
     water `depth` (m) deep (<= 0 deep water) is inside the shallow-water corrections' range
     (h/T >= 1.2 and depth Froude number below 0.7). At the assumed 22 kn (Fn_h = 2.5 at
     h/T = 1.5, 1.8 at h/T = 3) the catamaran is supercritical in any depth the corrections
@@ -599,18 +610,12 @@ def depth_validity(ship, U, depth):
     return shallow_water_validity(U, depth, ship.const["d"], ship.L)
 
 
-def build_catamaran(name="catamaran", case=None, speed_form=SPEED_FORM):
-    """The seed 000 catamaran (see the module docstring). No cases. `speed_form`: the form of
-    the hull derivatives' speed dependence (models.empirical.speed_factor)."""
-    from ident.trials import load_trialset  # the ident package imports models lazily
-
-    if case is not None:
-        raise UserError(f"ship {name!r} has no cases; do not give --case")
-    ts = load_trialset("catamaran")
-
-    def particular(key):
-        return ts.particular(key, case)
-
+def build_catamaran(data, speed_form=SPEED_FORM):
+    """The seed 000 catamaran (see the module docstring) from its particulars (a ShipData). No
+    cases. `speed_form`: the form of the hull derivatives' speed dependence
+    (shipident.models.empirical.speed_factor)."""
+    name, case = data.name, data.case
+    particular = data.__getitem__
     g = _dims(particular)
     params = catamaran_parameters(particular)
     U_service = particular("speed_kn") * KNOT
@@ -627,13 +632,12 @@ def build_catamaran(name="catamaran", case=None, speed_form=SPEED_FORM):
                                   source=f"{TRIAL_FILE} rpm_max_rpm")
     slew = params["jet_slew_rate"].value
     return Ship.build(
-        name=name, case=case, title=ts.title,
-        particulars={k: ts.particular(k, case) for k in ts.particulars},
+        name=name, case=case, title=data.title, particulars=dict(data.particulars),
         params=params, components=components, const=const, U_service=U_service,
         delta_max=particular("jet_deflection_max_deg") * DEG,
         # the helm record turns with the nozzles (jet_slew_rate); --rudder-rate changes only it
         rudder_rate_default=slew, has_astern=True, citations=CITATIONS, operation=operation)
 
 
-#: name -> builder(name, case) -> Ship, for models.ships._BUILDERS
+#: name -> builder(ShipData) -> Ship, for shipident.models.ships._BUILDERS
 BUILDERS = {"catamaran": build_catamaran}

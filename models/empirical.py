@@ -294,7 +294,7 @@ def speed_dependent(ctx, name, fn_ref, g=G, form="polynomial"):
     the same to first order about Fn_ref but never of the other sign (`speed_factor`),
 
     Fn = U / sqrt(g L) with U = ctx.vars["U"] (the regularised speed through the water, from
-    models.ship.flow) and L = ctx.const["L"]. The form is relative (multiplicative), so NAME
+    shipident.models.ship.flow) and L = ctx.const["L"]. The form is relative (multiplicative), so NAME
     keeps its meaning as the value at Fn_ref (the approach Froude number, say) and the
     coefficients are dimensionless fractions per unit Fn; it equals NAME exactly at
     Fn = Fn_ref. Requires the parameters of `speed_dependent_parameters(name)`.
@@ -337,10 +337,10 @@ class KijimaHull(Component):
         N_H = (rho/2) L^2 d U^2 (the same pattern with N)
 
     Multiplied out with v' = v/U, r' = rL/U so that U^2 v'|v'| = v|v|, U^2 v'^2 r' = v^2 rL/U,
-    ...: finite at rest with the regularised U of models.ship.flow. |x| is smoothed as
-    x tanh(x/U_eps) (models.mmg.smooth_abs, width U_eps m/s; equal to |x| within 1e-4
+    ...: finite at rest with the regularised U of shipident.models.ship.flow. |x| is smoothed as
+    x tanh(x/U_eps) (shipident.models.mmg.smooth_abs, width U_eps m/s; equal to |x| within 1e-4
     relative for |x| > 5 U_eps). The resistance is -(rho/2) L d R'_0 U^2 u/sqrt(u^2 + U_eps^2),
-    as in models.mmg.MmgHull (odd in u). Kijima's paper gives the lateral terms; the surge
+    as in shipident.models.mmg.MmgHull (odd in u). Kijima's paper gives the lateral terms; the surge
     terms X'_vv, X'_vr, X'_rr are the MMG ones and must come from elsewhere (a parameter set
     says where). Velocities are relative to the water.
 
@@ -449,7 +449,7 @@ def cross_flow_integrals(v, r, L, eps, n_strips=20):
 
         I_Y = int_{-L/2}^{L/2} (v + x r) |v + x r| dx,   I_N = int x (v + x r) |v + x r| dx
 
-    by the midpoint rule on n_strips equal strips, |.| smoothed as models.mmg.smooth_abs with
+    by the midpoint rule on n_strips equal strips, |.| smoothed as shipident.models.mmg.smooth_abs with
     width eps (m/s). v in m/s, r in rad/s (SX or floats); returns (I_Y in m3/s2, I_N in m4/s2).
     For pure sway I_Y = v|v| L exactly; for pure yaw I_N = r|r| L^4/32, which the strips give
     0.5 % low at 20 strips (0.1 % at 40)."""

@@ -1,15 +1,15 @@
-"""Environment force components for `models.ship.Ship`: wind, mean wave drift, shallow water.
+"""Environment force components for `shipident.models.ship.Ship`: wind, mean wave drift, shallow water.
 
-The uniform current needs no component: `models.ship.flow` already writes the hydrodynamic
+The uniform current needs no component: `shipident.models.ship.flow` already writes the hydrodynamic
 forces on the water-relative velocities. What is here reads the other environment inputs
-(`ctx.e`, models.ship.ENV) and declares them in `env_inputs`:
+(`ctx.e`, shipident.models.ship.ENV) and declares them in `env_inputs`:
 
 * `IsherwoodWind`: wind forces from the regression of Isherwood (1972), with the 10 deg tables
   turned into a smooth trigonometric interpolant of the apparent wind angle.
 * `WaveDrift`: the mean (second-order) drift force and moment in regular waves, from the
   wall-sided short-wave formula on a polygonal waterline, a draught (reflection) factor and an
   assumed motion-induced peak in lambda/L.
-* `ShallowWaterHull`: the MMG hull of models.mmg with its derivatives multiplied by
+* `ShallowWaterHull`: the MMG hull of shipident.models.mmg with its derivatives multiplied by
   `shallow_water_factors(T/h)`; `shallow_water_validity` flags conditions outside the range
   the corrections are meant for; `lackenby_resistance_factor` is Lackenby's (1963)
   shallow-water resistance correction for resistance models outside the MMG hull.
@@ -37,7 +37,7 @@ from .mmg import MmgHull
 from .parameters import Parameter
 from .ship import Component
 
-G = 9.81  # m/s2, gravity (the same value models.mmg uses)
+G = 9.81  # m/s2, gravity (the same value shipident.models.mmg uses)
 RHO_AIR = 1.225  # kg/m3, ISO standard atmosphere at sea level, 15 deg C
 #: m/s, regularisation of the apparent wind direction at rest (see IsherwoodWind): a wind of
 #: 1 cm/s is no wind for any ship, and the error it causes falls off as (WIND_V_EPS/V)^2.
@@ -622,7 +622,7 @@ def lackenby_speed_loss(U, T_over_h, *, A_M, T):
     and below A_M/h^2 = 0.05, where the formula does not apply, the first term fades to 0
     instead of going negative (LACKENBY_WIDTH). SX or floats. Not used by ShallowWaterHull
     (whose resistance factor is Furukawa's); meant for resistance models of the Holtrop type
-    such as models.inland (seed 002 names Lackenby for its shallow-water resistance).
+    such as shipident.models.inland (seed 002 names Lackenby for its shallow-water resistance).
     """
     a = LACKENBY_WIDTH
     x = A_M / T**2 * T_over_h**2 - 0.05
@@ -643,7 +643,7 @@ def lackenby_resistance_factor(U, T_over_h, *, A_M, T):
     return 1 / (1 - d) ** 2
 
 
-#: The multipliers ShallowWaterHull applies to the MMG hull parameters (models.mmg.HULL_PARAMS).
+#: The multipliers ShallowWaterHull applies to the MMG hull parameters (shipident.models.mmg.HULL_PARAMS).
 HULL_FACTORS = ("R_0", "X_vv", "X_vr", "Y_v", "Y_r", "N_v", "N_r", "N_vvr", "N_vrr")
 #: The others, which ShallowWaterHull leaves in ctx.vars as "shallow_" + name.
 OTHER_FACTORS = ("one_minus_t_P", "one_minus_w_P0", "gamma_R", "m_y", "J_z")
@@ -713,8 +713,8 @@ class ShallowWaterHull(Component):
     X_vr, Y_v, Y_r, N_v, N_r, N_vvr, N_vrr that it reads multiplied by
     `shallow_water_factors(T/h)`.
 
-    `hull` defaults to models.mmg.MmgHull(); any hull component that reads these parameter
-    names from ctx.p works (models.empirical.KijimaHull, an MmgHull with speed-dependent
+    `hull` defaults to shipident.models.mmg.MmgHull(); any hull component that reads these parameter
+    names from ctx.p works (shipident.models.empirical.KijimaHull, an MmgHull with speed-dependent
     derivatives: the factor then scales the derivative's reference value). The wrapper takes
     the hull's name, parameters, states and controls, so it drops in where the hull was.
     q = depth_ratio(depth, d), d the draught from ctx.const; deep water (depth <= 0) multiplies

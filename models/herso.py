@@ -3,19 +3,19 @@ seed 002 (Hargitai, Schweighofer & Simongáti 2019, Periodica Polytechnica Trans
 47(2):111-117, doi:10.3311/PPtr.10609; /work/shared/seeds/002_fa17b9f124ba349a.txt) in its five
 retrofit cases, built from existing components:
 
-* hull: `models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002 cross-flow
+* hull: `shipident.models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002 cross-flow
   lateral force and moment, slender-body lift) on a `HoltropHull` of the case's particulars;
 * propulsion: `PowerLimitedShaft` (this module: the 780 kW Deutz RBV 8M 545, directly driven,
-  393 rpm at most) around `models.propulsors.ShaftPropellers` with the ducted Ka4-70 in nozzle
+  393 rpm at most) around `shipident.models.propulsors.ShaftPropellers` with the ducted Ka4-70 in nozzle
   19A, P/D 1.175, D 1.55 m, Z = 4 (`Ka470Nozzle19A` made four-quadrant by
   `design_characteristic`); case 5: `pump_propeller_scenario`, an ASSUMED characteristic;
-* rudder: `models.inland.CoefficientRudder` with `rudder_parameters` of the case's rudder
+* rudder: `shipident.models.inland.CoefficientRudder` with `rudder_parameters` of the case's rudder
   system (4-bladed conventional 10.08 m2 in cases 1, 2, 5; 2-bladed fishtail 6.5 m2 in case 3;
   3-bladed Jenckel 7.5 m2 in case 4); its slipstream factor k_slip bounded by the jet's
   momentum (`momentum_bound_k_slip`: the jet part of the hard-over lateral force is the thrust
   turned through the rudder angle);
-* `models.propulsors.BowThruster` (control `bow_thruster`, 0 in every trial);
-* added masses from seed 002's momentum-thickness formulas (`models.inland.
+* `shipident.models.propulsors.BowThruster` (control `bow_thruster`, 0 in every trial);
+* added masses from seed 002's momentum-thickness formulas (`shipident.models.inland.
   momentum_thickness_added_masses`), evaluated with the case's hull.
 
 Each case changes only what its retrofit changes: case 2 the particulars its trial-file entry
@@ -46,34 +46,53 @@ import math
 import casadi as ca
 import numpy as np
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .inland import CITATIONS as INLAND_CITATIONS
 from .inland import (
-    NU_FRESH_15C, CoefficientRudder, CrossFlowHull, HoltropHull, cross_flow_hull_parameters,
-    holtrop_mennen_1982, ittc57_cf, momentum_thickness_added_masses, rudder_coefficients,
-    rudder_parameters, slipstream_area_fraction)
+    NU_FRESH_15C,
+    CoefficientRudder,
+    CrossFlowHull,
+    HoltropHull,
+    cross_flow_hull_parameters,
+    holtrop_mennen_1982,
+    ittc57_cf,
+    momentum_thickness_added_masses,
+    rudder_coefficients,
+    rudder_parameters,
+    slipstream_area_fraction,
+)
 from .mmg import smooth_switch, smoothing_widths, soft_floor
 from .operation import ShaftOperation
 from .parameters import Parameter, ParameterSet
 from .propulsors import (
-    FOURQ_B4_70, BowThruster, Corrected4Q, Ka470Nozzle19A, Rotated, ShaftPropellers,
-    bow_thruster_parameters, design_characteristic, first_quadrant, pitch_angle,
-    pump_propeller_scenario, shaft_parameters)
+    FOURQ_B4_70,
+    BowThruster,
+    Corrected4Q,
+    Ka470Nozzle19A,
+    Rotated,
+    ShaftPropellers,
+    bow_thruster_parameters,
+    design_characteristic,
+    first_quadrant,
+    pitch_angle,
+    pump_propeller_scenario,
+    shaft_parameters,
+)
 from .ship import Component, Ship
 
 KMH = 1.0 / 3.6
 TRIAL_FILE = "trialdata/herso1.yaml"
 SEED = "seed 002"
 
-CITATIONS = INLAND_CITATIONS[:2] + (  # the seed paper and Holtrop & Mennen, as in models.inland
+CITATIONS = INLAND_CITATIONS[:2] + (  # the seed paper and Holtrop & Mennen, as in shipident.models.inland
     "Oosterveld, M.W.C. (1970) Wake adapted ducted propellers. NSMB Publ. 345 (Ka-series in "
     "nozzle 19A)",
     "Roddy, R.F., Hess, D.E., Faller, W.E. (2006) Neural network predictions of the 4-quadrant "
     "Wageningen propeller series. NSWCCD-50-TR-2006/004",
 )
 
-#: The trial file's rudder_type of a case -> the type of models.inland.RUDDER_TYPES.
+#: The trial file's rudder_type of a case -> the type of shipident.models.inland.RUDDER_TYPES.
 RUDDER_KIND = {"conventional profile": "conventional", "fishtail profile": "fishtail",
                "Jenckel type": "jenckel"}
 
@@ -83,7 +102,7 @@ RUDDER_KIND = {"conventional profile": "conventional", "fishtail profile": "fish
 RUDDER_HEIGHT = 1.8
 #: Blades counted in the propeller jet for the geometric bound of k_slip: the jet of the ducted
 #: propeller keeps about the nozzle's width (1.55 m) and its momentum is counted once, so at most
-#: one blade's chord times the jet's width sees the slipstream (models.inland.
+#: one blade's chord times the jet's width sees the slipstream (shipident.models.inland.
 #: slipstream_area_fraction; the reading of the HERSO 1 instance in tests/test_inland.py).
 BLADES_IN_JET = 1.0
 #: Smoothing width of the smooth min of the ordered and the power-limited revolutions, as a
@@ -100,12 +119,13 @@ KQ_FIT_J = (0.0, 0.8)
 STALL_WIDTH = math.radians(4.0)
 
 
-def _case(ts, case):
+def _case(data):
+    case = data.case
     if case is None:
         return 1, "no case given: case 1 (as-is)"
-    if isinstance(case, bool) or not isinstance(case, int) or case not in ts.cases:
+    if isinstance(case, bool) or not isinstance(case, int) or case not in data.cases:
         raise UserError(f"ship 'herso1': unknown case {case!r}; cases: "
-                        f"{', '.join(str(c) for c in sorted(ts.cases))}")
+                        f"{', '.join(str(c) for c in sorted(data.cases))}")
     return case, ""
 
 
@@ -127,7 +147,7 @@ def herso_hull(pt):
 
 def kq_quadratic(char, J_range=KQ_FIT_J, n_points=81):
     """Least-squares quadratic K_Q(J) ~ a0 + a1 J + a2 J^2 of a characteristic's first quadrant
-    (models.propulsors.first_quadrant) over J_range; returns (a0, a1, a2, max residual)."""
+    (shipident.models.propulsors.first_quadrant) over J_range; returns (a0, a1, a2, max residual)."""
     J = np.linspace(*J_range, n_points)
     KQ = first_quadrant(char, J)[1]
     a2, a1, a0 = np.polyfit(J, KQ, 2)
@@ -290,7 +310,7 @@ def _parameters(case, pt, hull, U_ref):
     """The ParameterSet of a case (every value with its source)."""
     rho, L = pt["rho_kg_m3"], pt["Lpp_m"]
     hull_src = (f"{TRIAL_FILE} case {case} particulars (LWL_m, B_m, T_m, displacement_t), "
-                "C_M 0.99, C_WP 0.93, lcb +1 % assumed (models.herso.herso_hull)")
+                "C_M 0.99, C_WP 0.93, lcb +1 % assumed (shipident.models.herso.herso_hull)")
     params = list(cross_flow_hull_parameters(hull, rho=rho, hull_source=hull_src))
     c_lat = next(q.value for q in params if q.name == "c_lat")
 
@@ -305,7 +325,7 @@ def _parameters(case, pt, hull, U_ref):
     am = momentum_thickness_added_masses(rho=rho, S=S, L_WL=hull.L, B_WL=hull.B, L=L,
                                          d=pt["T_m"], C_Fx=C_Fx, C_Rx=C_Rx, C_Fy=C_Fy,
                                          C_Ry=c_lat)
-    am_src = (f"{SEED} added-mass formulas (text after eq. 1; models.inland."
+    am_src = (f"{SEED} added-mass formulas (text after eq. 1; shipident.models.inland."
               f"momentum_thickness_added_masses) with this case's hull (S = {S:.0f} m2 Holtrop, "
               f"L_WL, B_WL from {TRIAL_FILE}) and coefficients at the design speed "
               f"{U_ref:g} m/s ({SEED} Sec. 5, 18 km/h): C_Fx = {C_Fx:.5f} (ITTC 1957), "
@@ -319,7 +339,7 @@ def _parameters(case, pt, hull, U_ref):
           "added mass m'_y = m_y / ((rho/2) L^2 d)"),
         P("J_z", am["J_z"], "-", 0.0, None,
           am_src + "; lambda66 = lambda22 L_WL^2 / 12 (the seed's factor is unreadable; "
-          "models.inland.added_inertia_yaw)",
+          "shipident.models.inland.added_inertia_yaw)",
           "added moment of inertia J'_z = J_z / ((rho/2) L^4 d)"),
         P("x_G", 0.01 * hull.L, "m", -0.5 * L, 0.5 * L,
           "assumed: at the assumed centre of buoyancy, 1 % of L_WL forward of midship "
@@ -329,7 +349,7 @@ def _parameters(case, pt, hull, U_ref):
           "(cargo spread along the hold of a fully loaded inland vessel); not in the seed",
           "yaw radius of gyration about G as a fraction of L: I_zG = m (k_zG L)^2"),
         P("tau_R", 0.02 * L / U_ref, "s", 1e-6, None,
-          "assumed: 0.02 L/U, a small steering-gear lag (as models.ships for KVLCC2)",
+          "assumed: 0.02 L/U, a small steering-gear lag (as shipident.models.ships for KVLCC2)",
           "time constant of the steering gear for small errors"),
     ]
 
@@ -369,10 +389,10 @@ def _parameters(case, pt, hull, U_ref):
     rud = rudder_parameters(
         kind, k_slip=k_slip, **common,
         k_slip_source=(
-            f"min of two bounds: the jet's momentum (models.herso.momentum_bound_k_slip: "
+            f"min of two bounds: the jet's momentum (shipident.models.herso.momentum_bound_k_slip: "
             f"{k_mom:.4f}, the jet part of the lateral force at {pt['delta_max_deg']:g} deg "
             f"equal to the thrust turned through that angle) and the area in the jet "
-            f"(models.inland.slipstream_area_fraction, {BLADES_IN_JET:g} blade of height "
+            f"(shipident.models.inland.slipstream_area_fraction, {BLADES_IN_JET:g} blade of height "
             f"{RUDDER_HEIGHT} m in a jet of the nozzle's diameter: {k_area:.4f}); seed 002 eq. 1 "
             f"reads 1 (far-field slipstream on the whole area), which gives a rudder force of "
             f"several times the thrust"))
@@ -385,17 +405,12 @@ def _parameters(case, pt, hull, U_ref):
     return ParameterSet(params + masses + shaft + engine + rud + bt)
 
 
-def build_herso1(name="herso1", case=None):
-    """The ship `herso1` in `case` 1..5 (None: case 1, the as-is ship, with a note in the
-    title). UserError for another case. Particulars from trialdata/herso1.yaml with the case's
-    changes."""
-    from ident.trials import load_trialset  # the ident package imports models lazily
-
-    ts = load_trialset("herso1")
-    case, note = _case(ts, case)
-    pt = {k: ts.particular(k, case) for k in ts.particulars}
-    for k in ts.cases[case].changes:
-        pt[k] = ts.particular(k, case)
+def build_herso1(data):
+    """The ship `herso1` in case 1..5 from its particulars (a ShipData, the case's changes
+    applied; case None: case 1, the as-is ship, with a note in the title). UserError for
+    another case."""
+    case, note = _case(data)
+    pt = dict(data.particulars)
     L, d, rho = pt["Lpp_m"], pt["T_m"], pt["rho_kg_m3"]
     n_max = pt["rpm_max_rpm"] / 60.0
     U_ref = 18.0 * KMH  # seed 002 Sec. 5: design speed 18 km/h
@@ -407,9 +422,9 @@ def build_herso1(name="herso1", case=None):
              "n_max": n_max, **smoothing_widths(L, pt["Dp_m"])}
     comps = [CrossFlowHull(hull), PowerLimitedShaft(char, n_max), CoefficientRudder(),
              BowThruster()]
-    title = f"{ts.title} -- case {case}: {ts.cases[case].title}" + (f" ({note})" if note else "")
+    title = f"{data.title} -- case {case}: {data.cases[case]}" + (f" ({note})" if note else "")
     return Ship.build(
-        name=name, case=case, title=title, particulars=pt, params=params, components=comps,
+        name=data.name, case=case, title=title, particulars=pt, params=params, components=comps,
         const=const, U_service=U_ref, delta_max=math.radians(pt["delta_max_deg"]),
         # 4 deg/s: Lloyd's Register Rules for Inland Waterways Ships Pt 5 Ch 15 2.1.2 (power-
         # driven steering, an average 4 deg/s through the whole arc at full speed;

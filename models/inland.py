@@ -1,6 +1,6 @@
 """Force models of the inland-vessel simulator of seed 002 (Hargitai, Schweighofer & Simongáti
 2019, Periodica Polytechnica Transp. Eng. 47(2):111-117, doi:10.3311/PPtr.10609; MV HERSO 1,
-/work/shared/seeds/002_fa17b9f124ba349a.txt), in CasADi SX, for `models.ship.Ship`.
+/work/shared/seeds/002_fa17b9f124ba349a.txt), in CasADi SX, for `shipident.models.ship.Ship`.
 
 Seed 002 eq. (1) survives only as a garbled PDF extraction. Rebuilt here, each from the standard
 reference the paper names, in ship axes (X forward, Y to starboard, N turning to starboard):
@@ -12,7 +12,7 @@ reference the paper names, in ship axes (X forward, Y to starboard, N turning to
   momentum theory, V_inf^2 = V_A^2 + 2T/(rho A_0) (the velocity at the disc is the half-way
   value (V_A + V_inf)/2, whose square is not linear in T). The far-field value is kept because
   (a) it is what the seed's tokens say, (b) it is the value the MMG standard uses in its
-  slipstream term (models.mmg: u_P^2 + 8T/(pi rho D^2)), (c) it makes the force linear in T.
+  slipstream term (shipident.models.mmg: u_P^2 + 8T/(pi rho D^2)), (c) it makes the force linear in T.
   A parameter k_slip scales the slipstream term: 1 = far field on the whole rudder area (the
   seed); the disc value (V_A + V_inf)/2 instead gives 0.5 (light loading) to 0.25 (bollard);
   behind a nozzle, whose exit keeps the jet from contracting, momentum theory of the ducted
@@ -33,8 +33,8 @@ reference the paper names, in ship axes (X forward, Y to starboard, N turning to
   lambda22 ~ (rho/8) S B_WL (5.14 C_Fy + C_Ry), lambda66 from lambda22 and L_WL with a factor
   the extraction lost. Plain functions at the end of this file.
 
-Smoothing (no if_else, casadi issue 2669): |x| -> x tanh(x/eps) (models.mmg.smooth_abs) with
-eps = U_eps (a speed, models.mmg.smoothing_widths) for velocities; |sin delta| with
+Smoothing (no if_else, casadi issue 2669): |x| -> x tanh(x/eps) (shipident.models.mmg.smooth_abs) with
+eps = U_eps (a speed, shipident.models.mmg.smoothing_widths) for velocities; |sin delta| with
 eps = SIN_EPS; the Reynolds number has a floor RE_FLOOR. Everything is zero or finite at rest
 (u = v = r = 0), at zero thrust and going astern.
 """
@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .mmg import smooth_abs, soft_floor
 from .parameters import Parameter
@@ -469,7 +469,7 @@ def cross_flow_hull_parameters(hull, *, rho, nu=None, hull_source="the ship's tr
     return [
         P("c_lat", c_lat, "-", 0.05, 5.0,
           f"UFC 4-159-03 (2005) eqs. (12)-(13), deep water, C_0 = 0.22 sqrt(L^2 A_M/(B V)) "
-          f"with {hull_source} (see models.inland.ufc_deep_water_lateral_drag)",
+          f"with {hull_source} (see shipident.models.inland.ufc_deep_water_lateral_drag)",
           "cross-flow drag coefficient c_lat of seed 002 eq. (1), on the lateral area d(x) dx"),
         P("C_lift", 1.0, "-", 0.0, 10.0,
           "slender-body theory (Newman 1977, Marine Hydrodynamics, ch. 7; Jones' low-aspect-"
@@ -750,7 +750,7 @@ def rudder_parameters(kind, *, A_R, aspect_ratio, x_R, n_blades=1, propeller=Tru
     if propeller:
         src_k = k_slip_source or ("seed 002 eq. (1) rebuilt: 1 = momentum-theory far-field "
                                   "slipstream (the seed's T / ((rho/2) A_0)) on the whole "
-                                  "rudder area; see models.inland")
+                                  "rudder area; see shipident.models.inland")
         params.append(P("k_slip", k_slip, "-", 0.0, 2.0, src_k,
                         "factor on the slipstream term 8T/(rho pi D^2) of the rudder inflow "
                         "(fraction of the area in the jet, times 1 far field ... 0.25 at the "
@@ -800,7 +800,7 @@ def added_inertia_yaw(lambda22, L_WL, k66=1.0 / 12.0):
 
 def momentum_thickness_added_masses(*, rho, S, L_WL, B_WL, L, d, C_Fx, C_Rx, C_Fy, C_Ry,
                                     k66=1.0 / 12.0):
-    """Seed 002's added masses in the MMG non-dimensional form of models.ship.rigid_body:
+    """Seed 002's added masses in the MMG non-dimensional form of shipident.models.ship.rigid_body:
     m'_x = lambda11 / ((rho/2) L^2 d), m'_y = lambda22 / ((rho/2) L^2 d),
     J'_z = lambda66 / ((rho/2) L^4 d), with L, d the ship's L and draught (m). Returns a dict
     with m_x, m_y, J_z (primes) and lambda11, lambda22 (kg), lambda66 (kg m2).

@@ -1,7 +1,7 @@
 """The MMG standard method (Yasukawa & Yoshimura 2015, J. Mar. Sci. Technol. 20:37-52,
-doi:10.1007/s00773-014-0293-y) as force components for `models.ship.Ship`.
+doi:10.1007/s00773-014-0293-y) as force components for `shipident.models.ship.Ship`.
 
-Equation numbers: only eq. (4) (the motion equations, in models.ship.rigid_body) is cited by
+Equation numbers: only eq. (4) (the motion equations, in shipident.models.ship.rigid_body) is cited by
 number; the paper's body was not available to check the numbering of the force expressions,
 so they are cited by the symbols the paper uses (hull: X'_H, Y'_H, N'_H polynomials with R'_0;
 propeller: X_P = (1 - t_P) T, K_T(J_P), the wake model with C_1, C_2, x'_P; rudder: F_N, U_R,
@@ -15,7 +15,7 @@ into a dimensional form that is algebraically identical where the paper's form i
 finite everywhere else:
 
 * hull: (rho/2) L d U^2 Y'_v v' = (rho/2) L d Y'_v v U, the cubic terms divide by the
-  regularised U (models.ship.flow), and the resistance (rho/2) L d R'_0 U^2 is made odd in u,
+  regularised U (shipident.models.ship.flow), and the resistance (rho/2) L d R'_0 U^2 is made odd in u,
   so it still opposes the motion going astern;
 * propeller: T = rho D^4 (k_0 n|n| + k_1 |n| u_P/D + k_2 u_P|u_P|/D^2), which is the paper's
   rho n^2 D^4 K_T(J_P) for n > 0, u_P > 0 and changes sign with (n, u_P) -> (-n, -u_P);
@@ -101,7 +101,7 @@ class MmgHull(Component):
 
     def __init__(self, speed_dependent=()):
         """speed_dependent: derivative names (e.g. ("Y_v", "N_r")) made smooth functions of
-        the instantaneous Froude number (models.empirical.speed_dependent, seed 000's
+        the instantaneous Froude number (shipident.models.empirical.speed_dependent, seed 000's
         speed-amended derivatives); each needs the parameters NAME_fn1, NAME_fn2 and the
         constant Fn_ref (the Froude number at which NAME is the given value)."""
         self.speed_dependent = tuple(speed_dependent)

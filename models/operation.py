@@ -6,7 +6,36 @@ The default, `ShaftOperation`, is a ship whose propeller revolutions are the con
 (the MMG ships): `--rps N` or `--rpm RPM` (a directly driven shaft, rps = rpm / 60).
 """
 
-from ident.errors import UserError
+import math
+from dataclasses import dataclass
+
+from shipident.errors import UserError
+
+DEG = math.pi / 180.0
+
+
+@dataclass(frozen=True)
+class Event:
+    """The end of a phase: `expr` crosses `level` in `direction` (+1 upward, -1 downward).
+
+    `expr` is a state name (`psi`, `r`, `u`, `x0`, ...) or `U` (speed through the water,
+    sqrt(u^2 + v^2)); `level` is in SI units (rad, rad/s, m/s, m). `of_final`, when set, says
+    the level is that fraction of the steady final speed (an acceleration), so a fit can move
+    the level with the parameters that set the final speed.
+    """
+
+    name: str
+    expr: str
+    level: float
+    direction: int
+    of_final: float | None = None
+
+    def describe(self):
+        unit = {"psi": "deg", "r": "deg/s"}.get(self.expr)
+        level = self.level / DEG if unit else self.level
+        unit = unit or {"x0": "m", "U": "m/s", "u": "m/s"}.get(self.expr, "")
+        word = "rises to" if self.direction > 0 else "falls to"
+        return f"{self.expr} {word} {level:.6g} {unit}".strip()
 
 
 
@@ -42,7 +71,10 @@ class Operation:
 
     def stop_phases(self, ship, spec, cond, t_ref):
         """The phase chain of `crashstop` or `stop:SEQUENCE`: a list of
-        (name, orders dict, Event or None for 'until stopped', max_time)."""
+        (name, orders dict, Event or None for 'until stopped', max_time).
+
+        This is the narrow interface through which a ship contributes to a manoeuvre: the
+        manoeuvre (shipident.manoeuvres) turns the tuples into its phases."""
         raise UserError(f"{spec}: ship {ship.name!r} has no propulsor model valid astern, so "
                         f"it cannot {'crash-stop' if spec.kind == 'crashstop' else 'reverse'}")
 

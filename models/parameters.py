@@ -10,7 +10,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """Propulsion plant of Krüger & Haack (2004, seed 001): diesel engine, shaft, PI shaft governor,
 controllable-pitch propeller (CPP) actuator, combinator / constant-revolution control, load
-control and crash-stop program, as one CasADi SX component of `models.ship.Ship`.
+control and crash-stop program, as one CasADi SX component of `shipident.models.ship.Ship`.
 
 Source: S. Krüger, T. Haack (2004), Design of propulsion control systems based on the simulation
 of nautical manoeuvres, PRADS 2004, Lübeck-Travemünde (seed file
@@ -52,7 +52,7 @@ propeller shaft (an engine behind a gearbox is referred to the propeller shaft):
       servo = rate tanh((P_cmd - P) / (rate tau_pitch)),
       dP_1  = (1 - w) servo - w rate tanh(P / P_eps),   w = tanh(K_load excess / rate),
       dP/dt = (1 - c) dP_1 + c rate,                    c = (turb_slow / 2) tanh(turbine / q_w).
-  Alone (w = c = 0) the servo is the rudder servo's smooth rate limit (models.ship.rudder_servo):
+  Alone (w = c = 0) the servo is the rudder servo's smooth rate limit (shipident.models.ship.rudder_servo):
   a lag tau_pitch for small errors, the blade rate for large ones. For small w the load term is
   -K_load excess tanh(P / P_eps) + O(w^2, w servo), so the load control's small-signal action is
   that of a rate K_load per unit excess. (A bound rate tanh(sum / rate) of the summed claims
@@ -122,7 +122,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .mmg import soft_floor
 from .parameters import Parameter

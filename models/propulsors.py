@@ -1,5 +1,5 @@
 """Shaft-driven propellers in all four quadrants, controllable pitch, ducted and tabulated
-propulsors, and a bow thruster, as force components for `models.ship.Ship`.
+propulsors, and a bow thruster, as force components for `shipident.models.ship.Ship`.
 
 Open-water models (functions of floats, numpy arrays or CasADi SX alike):
 
@@ -45,7 +45,7 @@ Smoothness (DESIGN.md, casadi issue 2669: no if_else, no branching on symbols):
 * beta itself is never formed: atan2 has an undefined derivative at V_A = n = 0 (CasADi gives
   NaN there). The series is evaluated on direction cosines with a floor, c = x / r_e,
   s = V_A / r_e, x = 0.7 pi n D, r_e = sqrt(r^2 + eps^2 exp(-r^2/eps^2)), r^2 = x^2 + V_A^2,
-  eps = U_eps (models.mmg.smoothing_widths), and cos(k beta), sin(k beta) from (c + i s)^k.
+  eps = U_eps (shipident.models.mmg.smoothing_widths), and cos(k beta), sin(k beta) from (c + i s)^k.
   r_e >= eps everywhere and r_e = r within 1e-11 relative once r > 5 eps (0.15 m/s for a
   100 m ship), so away from rest this is the series exactly; at rest c = s = 0 and every
   harmonic but k = 0 vanishes, while the dimensional factor r^2 makes T = Q = 0, so thrust,
@@ -64,7 +64,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .mmg import smooth_abs, smooth_switch
 from .parameters import Parameter
@@ -939,7 +939,7 @@ class BladeElementCPP:
         if key not in _BEM_CACHE:  # about 1 s of numpy: once per propeller and process
             _BEM_CACHE[key] = self._build()
         self.calibration, self._coef, self.fit_residual = _BEM_CACHE[key]
-        self.source = (f"blade-element momentum theory (models.propulsors.BladeElementCPP) on "
+        self.source = (f"blade-element momentum theory (shipident.models.propulsors.BladeElementCPP) on "
                        f"{BSERIES_GEOMETRY_SOURCE}, calibrated to and corrected to "
                        f"{getattr(self.known, 'source', 'the known design curve')}")
         self.design_correction = Corrected4Q(_PitchSlice(self, 1.0), self.known)
@@ -1140,7 +1140,7 @@ def shaft_parameters(*, D_P, y_P, w_P0, t_P, source, w_P_astern=0.0, t_P_astern=
     ]
     if cpp and dphi_gain:
         out.append(P("cpp_dphi_gain", 1.0, "-", 0.0, 2.0,
-                     "assumed: 1, pure blade geometry (models.propulsors.BladeAngleCPP)",
+                     "assumed: 1, pure blade geometry (shipident.models.propulsors.BladeAngleCPP)",
                      "effective fraction of the blade-angle change of a CPP"))
     if pitch_servo:
         out += [P("pitch_rate", float(pitch_rate), "1/s", 1e-4, None,
@@ -1185,7 +1185,7 @@ class ShaftPropellers(Component):
         N_k = -y_k X_k
 
     With `mmg_wake=True`, (1 - w_P0) is multiplied by the MMG wake change in manoeuvring
-    (Yasukawa & Yoshimura 2015, as models.mmg.MmgPropeller; needs C_1, C_2_plus, C_2_minus, x_P).
+    (Yasukawa & Yoshimura 2015, as shipident.models.mmg.MmgPropeller; needs C_1, C_2_plus, C_2_minus, x_P).
 
     With `oblique_inflow=True` each shaft also sees its own cross flow (for twin screws, whose
     shafts sit in different flows in a turn): the geometric lateral velocity at the propellers

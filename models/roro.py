@@ -10,15 +10,15 @@ Söding (1984) body-force model whose hull coefficients are not published, so th
 ESTIMATE from the particulars, and every number below is a Parameter naming its source or saying
 that it is assumed.
 
-Components, in this order (models.plant requires the plant before the propellers):
+Components, in this order (shipident.models.plant requires the plant before the propellers):
 
-1. `models.mmg.MmgHull` with
+1. `shipident.models.mmg.MmgHull` with
    * R'_0 from the Holtrop & Mennen (1982) resistance at the service speed
-     (`models.inland.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the trial files
+     (`shipident.models.inland.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the trial files
      give L, B, T, volume; the form coefficients are assumed there, see `holtrop_hull`), plus
      the wetted area of the rudder(s) as an appendage. MmgHull scales the resistance with U^2
      (R'_0 constant), so the estimate is exact at the service speed only.
-   * the lateral derivatives of Kijima, Nakiri & Tsutsui (1990) (`models.empirical.
+   * the lateral derivatives of Kijima, Nakiri & Tsutsui (1990) (`shipident.models.empirical.
      kijima_derivatives`), mapped to the MMG names: Y'_v, Y'_r, N'_v, N'_r, Y'_vvr, Y'_vrr,
      N'_vvr, N'_vrr are the same monomials in both forms and are taken as they are; Kijima's
      v'|v'| and r'|r'| terms have no MMG counterpart and are replaced by the cubic term that
@@ -28,10 +28,10 @@ Components, in this order (models.plant requires the plant before the propellers
    * surge derivatives X'_vv, X'_vr, X'_rr, X'_vvvv: Kijima gives none; the captive-model
      values of the fine-form single-screw ship SEIUN MARU (C_b 0.508; Yoshimura & Masumoto
      2012) are taken as the nearest published hull (SEIUN).
-2. `models.plant.Plant` (seed 001's plant: governor, 2-/4-stroke engine, CPP actuator,
+2. `shipident.models.plant.Plant` (seed 001's plant: governor, 2-/4-stroke engine, CPP actuator,
    combinator or constant revolutions, load control, crash-stop program), parameters from
-   `models.plant.plant_parameters` with the trial files' power, rpm and propeller diameter.
-3. `models.propulsors.ShaftPropellers` with a controllable-pitch propeller built as seed 001
+   `shipident.models.plant.plant_parameters` with the trial files' power, rpm and propeller diameter.
+3. `shipident.models.propulsors.ShaftPropellers` with a controllable-pitch propeller built as seed 001
    built its own (`BladeElementCPP`): the Wageningen B-series blade of the trial file's Z,
    A_E/A_0, P/D turned about its spindle, its four-quadrant curves at every pitch from blade-
    element momentum theory with Glauert's empirical turbulent-wake correction, calibrated to
@@ -42,7 +42,7 @@ Components, in this order (models.plant requires the plant before the propellers
    y = -/+ shaft_separation_m / 2 (port first), each in its own cross flow in a turn
    (`oblique_inflow`: the outer shaft in the full geometric cross flow at the stern, the inner
    one in the hull's lee with SEIUN MARU's flow-straightening fraction; assumed).
-4. `models.mmg.MmgRudder`: Ship 2's two rudders are modelled as ONE equivalent rudder of the
+4. `shipident.models.mmg.MmgRudder`: Ship 2's two rudders are modelled as ONE equivalent rudder of the
    total area behind the mean slipstream of the two propellers (the MMG rudder reads the mean
    thrust per disc), which is exact for straight running and symmetric loading; in a turn the
    inner and outer slipstreams differ and that difference is lost. Interaction coefficients
@@ -51,7 +51,7 @@ Components, in this order (models.plant requires the plant before the propellers
    ratio.
 
 Added masses: m'_x from Söding's formula, m'_y and J'_z from Clarke et al. (1983)
-(`models.empirical.clarke_added_masses`).
+(`shipident.models.empirical.clarke_added_masses`).
 
 Symmetry: Ship 1 is NOT exactly symmetric. Its hull, plant and propeller are (a single screw on
 the centreline; the four-quadrant characteristic has no side force or transverse wake of a
@@ -91,7 +91,7 @@ import math
 
 from scipy.optimize import brentq
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .empirical import clarke_added_masses, kijima_derivatives
 from .inland import NU_SEA_15C, HoltropHull, holtrop_mennen_1982
@@ -420,18 +420,18 @@ def roro_prior(particular):
 def _hull_parameters(f, where):
     P = Parameter
     h, res = f["hull"], f["res"]
-    src_R = (f"Holtrop & Mennen 1982 (models.inland.holtrop_mennen_1982) at the service speed "
+    src_R = (f"Holtrop & Mennen 1982 (shipident.models.inland.holtrop_mennen_1982) at the service speed "
              f"{f['U'] / KNOT:g} kn ({where} speed_kn): R_T = {f['R'] / 1e3:.0f} kN (R_F "
              f"{float(res['R_F']) / 1e3:.0f}, 1 + k_1 = {float(res['one_plus_k1']):.3f}, R_W "
              f"{float(res['R_W']) / 1e3:.0f}, R_APP {float(res['R_APP']) / 1e3:.0f}, R_A "
              f"{float(res['R_A']) / 1e3:.0f} kN; F_n {float(res['Fn']):.3f}) on the hull form "
-             f"of models.roro.holtrop_hull (C_M {h.C_M:.3f}, C_WP {h.C_WP:.3f}, lcb "
+             f"of shipident.models.roro.holtrop_hull (C_M {h.C_M:.3f}, C_WP {h.C_WP:.3f}, lcb "
              f"{h.lcb:g} %, no bulb, no transom: assumed), R'_0 = R_T / ((rho/2) L d U^2)")
     m_prime = f["mass"] / (0.5 * f["rho"] * f["L"] ** 2 * f["d"])
     am = clarke_added_masses(f["L"], f["B"], f["d"], f["C_B"], f["volume"], f["rho"])
     k = kijima_derivatives(f["L"], f["B"], f["d"], f["C_B"], m_prime, float(am["m_x"]))
     mmg = kijima_to_mmg(k)
-    kij = (f"Kijima et al. 1990 (models.empirical.kijima_derivatives) from {where} Lpp_m, B_m, "
+    kij = (f"Kijima et al. 1990 (shipident.models.empirical.kijima_derivatives) from {where} Lpp_m, B_m, "
            "T_m, volume_m3")
     out = [P("R_0", f["R_0"], "-", 0.0, None, src_R,
              "resistance coefficient R'_0 in straight motion")]
@@ -448,24 +448,24 @@ def _hull_parameters(f, where):
                 src = (f"{kij}: Kijima's {kk}' = {k[kk]:.4f} (coefficient of "
                        f"{'v' if key == '_vvv' else 'r'}'|.|) mapped to the cubic term by least "
                        f"squares on |{'v' if key == '_vvv' else 'r'}'| <= {a:g} (x 7/(6 x {a:g})"
-                       ", models.roro.kijima_to_mmg; assumed range)")
+                       ", shipident.models.roro.kijima_to_mmg; assumed range)")
             else:
                 src = f"{kij}; same monomial in Kijima's and the MMG form"
             lo, hi = bounds.get(name, (None, None))
             out.append(P(name, float(mmg[name]), "-", lo, hi, src, f"hull derivative {name}'"))
     masses = [
         P("m_x", float(am["m_x"]), "-", 0.0, None,
-          f"Söding 1982 m_x = m / (pi sqrt(L^3/V) - 14) (models.empirical.clarke_added_masses) "
+          f"Söding 1982 m_x = m / (pi sqrt(L^3/V) - 14) (shipident.models.empirical.clarke_added_masses) "
           f"from {where} Lpp_m, volume_m3", "added mass m'_x = m_x / ((rho/2) L^2 d)"),
         P("m_y", float(am["m_y"]), "-", 0.0, None,
-          f"Clarke et al. 1983 (models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
+          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
           "T_m, volume_m3", "added mass m'_y = m_y / ((rho/2) L^2 d)"),
         P("J_z", float(am["J_z"]), "-", 0.0, None,
-          f"Clarke et al. 1983 (models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
+          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
           "T_m, volume_m3", "added moment of inertia J'_z = J_z / ((rho/2) L^4 d)"),
         P("x_G", LCB_PCT / 100.0 * f["L"], "m", -0.5 * f["L"], 0.5 * f["L"],
           f"assumed: G above the assumed centre of buoyancy (lcb {LCB_PCT:g} % of L, "
-          "models.roro.holtrop_hull; even keel)",
+          "shipident.models.roro.holtrop_hull; even keel)",
           "longitudinal centre of gravity, forward of midship"),
         P("k_zG", 0.25, "-", 0.01, 0.5,
           "assumed: I_zG = m (0.25 L)^2, the usual radius of gyration of merchant ships",
@@ -485,7 +485,7 @@ def _propeller_parameters(f, where, particular):
         y_src = f"{where} shaft_separation_m / 2, port negative"
     src = (f"{where} Dp_m; shaft position: {y_src}; wake fraction w_P0 = {f['w']:.3f} and thrust "
            f"deduction t_P = {f['t']:.3f} from Holtrop & Mennen 1982 "
-           f"({'single' if shafts == 1 else 'twin'} screw, models.roro."
+           f"({'single' if shafts == 1 else 'twin'} screw, shipident.models.roro."
            "holtrop_propulsion_factors) at the service speed")
     wake = oblique = None
     if shafts == 2:
@@ -517,7 +517,7 @@ def _rudder_parameters(f, where):
     f_alpha = fujii_lift_slope(RUDDER_ASPECT)
     n_r = f["n_rudders"]
     eq = ("" if n_r == 1 else f"; the {n_r} rudders as one equivalent rudder of the total area "
-          "behind the mean slipstream (models.roro docstring)")
+          "behind the mean slipstream (shipident.models.roro docstring)")
     vals = dict(SEIUN)
     sym = ""
     if f["shafts"] == 2:
@@ -542,7 +542,7 @@ def _rudder_parameters(f, where):
         P("x_R", -0.5, "-", -1.0, 1.0, "assumed: rudder stock at the aft perpendicular",
           "x'_R: longitudinal rudder position, per L"),
         P("f_alpha", f_alpha, "-", 0.0, None,
-          f"Fujii & Tsuda 1961 f_alpha = 6.13 L/(L + 2.25) (models.roro.fujii_lift_slope) at an "
+          f"Fujii & Tsuda 1961 f_alpha = 6.13 L/(L + 2.25) (shipident.models.roro.fujii_lift_slope) at an "
           f"assumed aspect ratio {RUDDER_ASPECT:g} (rudder span not in the seed)",
           "rudder lift gradient coefficient"),
         P("eta", min(f["D"] / f["H_R"], 1.0), "-", 0.0, 1.0,
@@ -552,7 +552,7 @@ def _rudder_parameters(f, where):
         P("A_R", f["A_R"], "m2", 0.0, None, f"{where} AR_m2 (total{eq})",
           "profile area of the movable rudder(s)"),
         P("tau_R", 0.02 * f["L"] / f["U"], "s", 1e-6, None,
-          "assumed: 0.02 L/U_service, a small steering-gear lag (as models.ships for KVLCC2)",
+          "assumed: 0.02 L/U_service, a small steering-gear lag (as shipident.models.ships for KVLCC2)",
           "time constant of the steering gear for small errors"),
     ]
     return out
@@ -574,27 +574,12 @@ def roro_parameters(name, particular, where):
     return ParameterSet(params), f
 
 
-def build_roro(name, case=None, particulars=None):
-    """Build `roro1` or `roro2` from its trial file (trialdata/NAME.yaml).
-
-    `particulars` ({name: value}) replaces trial-file particulars, for sensitivity studies
-    (the registry calls builder(name, case)); the ship's title then says so."""
-    from ident.trials import load_trialset  # the ident package imports models lazily
-
+def build_roro(data):
+    """Build `roro1` or `roro2` from its particulars (a ShipData)."""
+    name, case, where = data.name, data.case, data.where
     if name not in BUILDERS:
-        raise UserError(f"models.roro builds {sorted(BUILDERS)}, not {name!r}")
-    if case is not None:
-        raise UserError(f"ship {name!r} has no cases; do not give --case")
-    ts = load_trialset(name)
-    where = f"trialdata/{name}.yaml"
-
-    changed = dict(particulars or {})
-    unknown = sorted(set(changed) - set(ts.particulars))
-    if unknown:
-        raise UserError(f"{where}: no particulars {unknown} to replace")
-
-    def particular(key):
-        return changed[key] if key in changed else ts.particular(key, case)
+        raise UserError(f"shipident.models.roro builds {sorted(BUILDERS)}, not {name!r}")
+    particular = data.__getitem__
 
     params, f = roro_parameters(name, particular, where)
     shafts = f["shafts"]
@@ -608,14 +593,12 @@ def build_roro(name, case=None, particulars=None):
              **smoothing_widths(f["L"], f["D"])}
     csp_default = str(particular("crash_stop_program")).strip().lower() == "fitted"
     return RoroShip.build(
-        name=name, case=case,
-        title=ts.title + ("" if not changed else f" (particulars changed: {changed})"),
-        particulars={k: particular(k) for k in ts.particulars},
+        name=name, case=case, title=data.title, particulars=dict(data.particulars),
         params=params, components=components, const=const, U_service=f["U"],
         delta_max=math.radians(particular("delta_max_deg")),
         rudder_rate_default=math.radians(RUDDER_RATE_DEG_S), has_astern=True,
         citations=CITATIONS, operation=RoroOperation(shafts, csp_default))
 
 
-#: name -> builder(name, case) -> Ship
+#: name -> builder(ShipData) -> Ship
 BUILDERS = {"roro1": build_roro, "roro2": build_roro}

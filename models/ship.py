@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .parameters import ParameterSet
 
@@ -93,7 +93,7 @@ def flow(ctx):
 
     The speed is regularised, U = sqrt(u_r^2 + v_r^2 + U_eps^2), so that the MMG terms that
     divide by U (the cubic hull terms, v' = v/U, r' = rL/U) stay finite at rest; U_eps is
-    documented where the ship is built (models.mmg.smoothing_widths).
+    documented where the ship is built (shipident.models.mmg.smoothing_widths).
     """
     x, e, c = ctx.x, ctx.e, ctx.const
     vc, dirc = e["current_speed"], e["current_dir"]
@@ -158,7 +158,7 @@ def rudder_servo(ctx):
 
 
 class Ship:
-    """A ship model. Build with `Ship.build(...)`; see models.ships for the built-in ones."""
+    """A ship model. Build with `Ship.build(...)`; see shipident.models.ships for the built-in ones."""
 
     def __init__(self, *, name, case, title, particulars, L, rho, mass, U_service, params,
                  state_names, control_names, env_names, rhs, aux, has_astern, delta_max,

@@ -1,8 +1,9 @@
-"""The built-in ships and their registry (`load_ship`, `known_ships`).
+"""The built-in ships' builders and their registry (`build`, `known_ships`, `ShipData`).
 
-A ship's particulars (length, draught, displacement, propeller diameter, ...) come from its
-trial file, trialdata/NAME.yaml, through `ident.trials.load_trialset`; its model parameters
-(hydrodynamic derivatives, interaction factors) are here, each with its source.
+A builder takes a ship's particulars (length, draught, displacement, propeller diameter, ...)
+as a `ShipData` and never opens a file: the data layer (`shipident.ships`) reads them from the
+ship's trial file, trialdata/NAME.yaml, and hands them over. The model parameters (hydrodynamic
+derivatives, interaction factors) are in the builders' modules, each with its source.
 
 KVLCC2 parameters: Yasukawa & Yoshimura 2015 (J. Mar. Sci. Technol. 20:37-52) give one set for
 the KVLCC2 model. The paper's tables were not retrievable here, so the values are those that
@@ -13,15 +14,58 @@ the public codes citing it hard-code, as collected in ../shared/reference/kvlcc2
   S5, S6 unattributed public code files (see the reference file).
 """
 
+import importlib
 import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .mmg import MmgHull, MmgPropeller, MmgRudder, smoothing_widths
 from .parameters import Parameter, ParameterSet
 from .ship import Ship
 
 KNOT = 1852.0 / 3600.0
+
+
+@dataclass(frozen=True)
+class ShipData:
+    """What a builder needs to make a ship: its particulars, as data.
+
+    Attributes
+    ----------
+    name : str
+        The built-in ship (the builder's key), e.g. ``"kvlcc2_l7"``.
+    title : str
+        A one-line description for reports.
+    particulars : Mapping[str, float | str]
+        Particular name -> value, the unit in the name (``Lpp_m``, ``speed_kn``), with the
+        changes of `case` applied.
+    where : str
+        Where the particulars come from, as parameter sources cite it
+        (``"trialdata/roro1.yaml"``).
+    case : int or None
+        The ship's case (a retrofit variant), None for a ship without cases.
+    cases : Mapping[int, str]
+        Case number -> title, for ships that have cases.
+    """
+
+    name: str
+    title: str
+    particulars: Mapping = field(default_factory=dict)
+    where: str = ""
+    case: int | None = None
+    cases: Mapping = field(default_factory=dict)
+
+    def __getitem__(self, key):
+        """The value of particular `key`; UserError naming the source if there is none."""
+        try:
+            return self.particulars[key]
+        except KeyError:
+            raise UserError(f"{self.where}: ship {self.name!r} has no particular {key!r}") from None
+
+    def __contains__(self, key):
+        return key in self.particulars
 
 _ALL = "S1-S6 identical (public codes citing Yasukawa & Yoshimura 2015; paper table not checked)"
 _L7 = "S1, S2, S3 kvlcc2_l7, S5, S6 (citing Yasukawa & Yoshimura 2015; paper table not checked)"
@@ -34,7 +78,7 @@ CITATIONS = (
 
 
 def _kvlcc2_parameters(trial_file, particular, L, U_service):
-    """The MMG parameter set of KVLCC2. `particular(name)` reads the trial file."""
+    """The MMG parameter set of KVLCC2. `particular(name)` gives a particular's value."""
     P = Parameter
     D_P, H_R = particular("Dp_m"), particular("HR_m")
     src = f"{_ALL}, {_REF}"
@@ -120,7 +164,7 @@ def _kvlcc2_parameters(trial_file, particular, L, U_service):
     ]
     servo = [
         P("tau_R", 0.02 * L / U_service, "s", 1e-6, None,
-          "assumed: 0.02 L/U_service, a small steering-gear lag (models.ship.rudder_servo). "
+          "assumed: 0.02 L/U_service, a small steering-gear lag (shipident.models.ship.rudder_servo). "
           "RK4 with a step of L/U/40 stays stable (h/tau_R = 1.25 < 2.78). Measured on KVLCC2 "
           "L7 against tau_R/10: 35 deg turn advance +1.5e-4, tactical diameter +2e-5 "
           "(relative); 20/20 zig-zag 1st overshoot +0.04 deg (0.4 %), 2nd +2e-4 relative",
@@ -129,23 +173,16 @@ def _kvlcc2_parameters(trial_file, particular, L, U_service):
     return ParameterSet(hull + masses + prop + rudder + servo)
 
 
-def build_kvlcc2(name, case=None, smoothing=None, speed_dependent=()):
-    """Build a KVLCC2 ship (`kvlcc2` or `kvlcc2_l7`) afresh; `smoothing` overrides entries of
-    models.mmg.smoothing_widths (tests use it to measure what the smoothing changes);
-    `speed_dependent` names hull derivatives made functions of the Froude number (their
-    coefficients NAME_fn1, NAME_fn2 nominal 0, relative to the service Froude number)."""
-    from ident.trials import load_trialset  # the ident package imports models lazily
-
-    if case is not None:
-        raise UserError(f"ship {name!r} has no cases; do not give --case")
-    ts = load_trialset(name)
-    trial_file = f"trialdata/{name}.yaml"
-
-    def particular(key):
-        return ts.particular(key, case)
-
+def build_kvlcc2(data, smoothing=None, speed_dependent=()):
+    """Build a KVLCC2 ship (`kvlcc2` or `kvlcc2_l7`) from its particulars (a ShipData);
+    `smoothing` overrides entries of shipident.models.mmg.smoothing_widths (tests use it to
+    measure what the smoothing changes); `speed_dependent` names hull derivatives made
+    functions of the Froude number (their coefficients NAME_fn1, NAME_fn2 nominal 0, relative
+    to the service Froude number)."""
+    name, case, trial_file = data.name, data.case, data.where
+    particular = data.__getitem__
     L, d, rho, vol = (particular(k) for k in ("Lpp_m", "T_m", "rho_kg_m3", "volume_m3"))
-    if "speed_m_s" in ts.particulars:
+    if "speed_m_s" in data:
         U_service = particular("speed_m_s")
     else:
         U_service = particular("speed_kn") * KNOT
@@ -163,8 +200,7 @@ def build_kvlcc2(name, case=None, smoothing=None, speed_dependent=()):
         raise ValueError(f"unknown smoothing widths {sorted(unknown)}")
     const.update(smoothing or {})
     return Ship.build(
-        name=name, case=case, title=ts.title,
-        particulars={k: ts.particular(k, case) for k in ts.particulars},
+        name=name, case=case, title=data.title, particulars=dict(data.particulars),
         params=params, components=[MmgHull(speed_dependent), MmgPropeller(), MmgRudder()],
         const=const,
         U_service=U_service, delta_max=math.radians(particular("rudder_max_deg")),
@@ -172,7 +208,7 @@ def build_kvlcc2(name, case=None, smoothing=None, speed_dependent=()):
         has_astern=False, citations=CITATIONS)
 
 
-#: name -> builder(name, case) -> Ship
+#: name -> builder(ShipData) -> Ship
 _BUILDERS = {
     "kvlcc2": build_kvlcc2,
     "kvlcc2_l7": build_kvlcc2,
@@ -181,15 +217,11 @@ _BUILDERS = {
 
 def _register(module_name):
     """Add the builders of a ship module (its BUILDERS dict) to the registry."""
-    import importlib
-
     _BUILDERS.update(importlib.import_module(f"{__package__}.{module_name}").BUILDERS)
 
 
 for _module in ("catamaran", "herso", "roro"):
     _register(_module)
-
-_CACHE = {}
 
 
 def known_ships():
@@ -197,25 +229,15 @@ def known_ships():
     return sorted(_BUILDERS)
 
 
-def build_ship(name, case=None):
-    """A freshly built ship `name`, never from the cache: for variants whose trial file is
-    substituted (`ident.trials.substituted`), which must not be shared with the nominal ship."""
-    if name not in _BUILDERS:
-        raise UserError(f"unknown ship {name!r}; known ships: {', '.join(known_ships())}")
-    return _BUILDERS[name](name, case)
+def build(data, **options):
+    """A freshly built ship from `data` (a ShipData naming a built-in ship).
 
-
-def load_ship(name, case=None):
-    """The built-in ship `name` (with the changes of `case`, for ships that have cases).
-
-    The SX right-hand side is built once per (name, case) and shared: Ships are cheap to vary
-    with `with_params`. UserError for an unknown name or a case the ship does not have.
+    `options` go to the ship's builder (``smoothing=`` and ``speed_dependent=`` for KVLCC2,
+    ``speed_form=`` for the catamaran). UserError for an unknown ship, for a case given to a
+    ship without cases, and for a case a ship with cases does not have.
     """
-    if name not in _BUILDERS:
-        raise UserError(f"unknown ship {name!r}; known ships: {', '.join(known_ships())}")
-    if case is not None and (isinstance(case, bool) or not isinstance(case, int)):
-        raise UserError(f"ship {name!r}: case must be a whole number, got {case!r}")
-    key = (name, case)
-    if key not in _CACHE:
-        _CACHE[key] = _BUILDERS[name](name, case)
-    return _CACHE[key]
+    if data.name not in _BUILDERS:
+        raise UserError(f"unknown ship {data.name!r}; known ships: {', '.join(known_ships())}")
+    if data.case is not None and not data.cases:
+        raise UserError(f"ship {data.name!r} has no cases; do not give --case")
+    return _BUILDERS[data.name](data, **options)

@@ -1,4 +1,4 @@
-"""Steerable waterjets with reversing buckets, as a force Component for `models.ship.Ship`.
+"""Steerable waterjets with reversing buckets, as a force Component for `shipident.models.ship.Ship`.
 
 Seed 000 (Mou, Zou & Zhang; /work/shared/seeds/000_8c7952319df6bebf.txt) replaced each
 waterjet of its catamaran by an equivalent rotatable propeller; its equations were lost with
@@ -43,7 +43,7 @@ craft use to hover).
 Dynamics (extra states, all smooth, no if_else):
 * engine rpm: first-order lag, jet_rpm' = (target - jet_rpm) / tau_engine, towards the
   command rpm_k floored smoothly at the idle rpm (a running diesel does not go below idle);
-* nozzle deflection: the rate-limited servo of models.ship.rudder_servo,
+* nozzle deflection: the rate-limited servo of shipident.models.ship.rudder_servo,
   d' = rate tanh((cmd - d) / (rate tau_jet)), rate = jet_slew_rate; with helm=True the
   command is delta_cmd (the helm order of the manoeuvre protocols) + deflection_cmd_k;
 * bucket: the same servo with rate 1 / jet_bucket_time (a full stroke in that time).
@@ -55,7 +55,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
-from ident.errors import UserError
+from shipident.errors import UserError
 
 from .empirical import NU_SEA, ittc_resistance, wetted_surface_mumford
 from .mmg import soft_floor
@@ -97,7 +97,7 @@ class Waterjets(Component):
     Publishes per jet thrust_k (gross thrust T_G, N), jet_X_k, jet_side_k (Y_k), jet_N_k,
     jet_flow_k (m3/s), jet_velocity_k (m/s), jet_power_k (W: rate of kinetic energy given to
     the water, rho Q (V_j^2 - V_in^2)/2; the shaft power is this over the pump and duct
-    efficiency), and jet_X, jet_Y, jet_N (sums). Reads u_r, v_r from models.ship.flow.
+    efficiency), and jet_X, jet_Y, jet_N (sums). Reads u_r, v_r from shipident.models.ship.flow.
     """
 
     name = "waterjets"
@@ -273,7 +273,7 @@ def catamaran_prior(particular, t=0.0, w=0.10):
     `particular(name)` reads trialdata/catamaran.yaml (Lpp_m, T_m, displacement_t,
     rho_kg_m3, speed_kn, rpm_max_rpm, n_jets, jet_nozzle_diameter_m). The resistance at the
     assumed service speed is the ITTC-1957 friction line with a form factor plus a residuary
-    term (models.empirical.ittc_resistance): two demihulls, each of half the displacement
+    term (shipident.models.empirical.ittc_resistance): two demihulls, each of half the displacement
     with the Denny-Mumford wetted surface 1.7 L d + V/d; 1 + k = 1.2 (assumed, slender
     demihulls including viscous interference) and C_R = 0.004 (assumed, order of magnitude for
     slender catamaran demihulls, L/V_h^(1/3) = 8.8, past the main hump at Fn = 0.6; no
@@ -314,7 +314,7 @@ def catamaran_waterjet_parameters(particular, trial_file="trialdata/catamaran.ya
         f"rpm_max_rpm, seed 000 Tables 2-4) balance the resistance estimate "
         f"R = {pr['R'] / 1e3:.1f} kN at the assumed {particular('speed_kn'):g} kn "
         f"(ITTC-1957 C_F = {pr['C_F']:.5f}, 1 + k = {1 + CAT_FORM_FACTOR:g}, "
-        f"C_R = {CAT_C_R:g}, S = {pr['S']:.0f} m2; models.waterjet.catamaran_prior): "
+        f"C_R = {CAT_C_R:g}, S = {pr['S']:.0f} m2; shipident.models.waterjet.catamaran_prior): "
         f"Q = {pr['Q']:.2f} m3/s, V_j = {pr['V_j']:.1f} m/s, jet power "
         f"{pr['jet_power'] / 1e3:.0f} kW per jet, within the assumed 1200 kW per engine "
         "with a pump efficiency of 0.85-0.9")

@@ -19,12 +19,9 @@ import math
 import numpy as np
 import pytest
 
-from ident.errors import ManoeuvreError, UserError
-from ident.simulate import simulate
-from ident.specs import parse_spec
-from ident.trials import load_trialset
-from models import empirical as E
-from models.catamaran import (
+from shipident.errors import ManoeuvreError, UserError
+from shipident.models import empirical as E
+from shipident.models.catamaran import (
     BUCKET_DOWN,
     BUILDERS,
     DC372_MMG,
@@ -37,7 +34,11 @@ from models.catamaran import (
     pooled,
     steady_engine_rpm,
 )
-from models.ship import ENV
+from shipident.models.ship import ENV
+from shipident.ships import build_ship
+from shipident.simulation import simulate
+from shipident.specs import parse_spec
+from shipident.trials import load_trialset
 
 DEG = math.pi / 180
 RPM = {"rpm": "1940/1940"}
@@ -45,7 +46,7 @@ RPM = {"rpm": "1940/1940"}
 
 @pytest.fixture(scope="module")
 def ship():
-    return build_catamaran("catamaran")
+    return build_ship("catamaran")
 
 
 @pytest.fixture(scope="module")
@@ -83,7 +84,7 @@ def test_builder_and_contract(ship):
     for n in ("Y_v", "Y_r", "N_v", "N_r"):
         assert ship.params[f"{n}_fn1"].value == 0.0 and ship.params[f"{n}_fn2"].value == 0.0
     with pytest.raises(UserError):
-        build_catamaran("catamaran", case=1)
+        build_ship("catamaran", case=1)
 
 
 def test_every_trial_simulates_and_gives_finite_positive_values(trials):
@@ -194,7 +195,7 @@ def test_stop_sequences(ship):
 
 
 def _cond(**given):
-    from ident.conditions import parse_conditions
+    from shipident.conditions import parse_conditions
 
     return parse_conditions(given)
 
@@ -229,7 +230,7 @@ def test_steady_run_at_ordered_rpm(ship):
     assert ship.xdot(x, u)[0] == pytest.approx(0.0, abs=1e-9)
     assert ship.xdot(x, u)[i("jet_rpm_2")] == pytest.approx(0.0, abs=1e-9)
     U_full = ship.steady_speed(ship.operation.full_ahead(ship))
-    # the prior's design point (models.waterjet.catamaran_prior); the idle floor raises the
+    # the prior's design point (shipident.models.waterjet.catamaran_prior); the idle floor raises the
     # engines' target by 0.019 rpm, 1e-5 relative, which the speed follows
     assert U_full == pytest.approx(ship.U_service, rel=2e-5)
     assert U / U_full == pytest.approx(1000.0 / 1940.0, rel=2e-4)
@@ -350,31 +351,30 @@ def test_finite_at_rest_and_astern(ship, state):
             assert np.all(np.isfinite(ship.xdot(x, u, e=e)))
 
 
-def test_registers_as_a_built_in_ship(monkeypatch):
-    """With BUILDERS merged into models.ships._BUILDERS (the lead's wiring) the ship loads by
+def test_registers_as_a_built_in_ship():
+    """With BUILDERS in shipident.models.ships._BUILDERS the ship loads by
     name and the simulator accepts it by name with the contract's conditions."""
-    from models import ships
+    from shipident.models import ships
 
-    monkeypatch.setattr(ships, "_BUILDERS", {**ships._BUILDERS, **BUILDERS})
-    monkeypatch.setattr(ships, "_CACHE", {})
+    assert ships._BUILDERS["catamaran"] is BUILDERS["catamaran"]
     assert "catamaran" in ships.known_ships()
     res = simulate("catamaran", "zigzag:30/30,n=2", conditions={"rpm": "1940/1940"})
     assert len(res.metrics["overshoot_deg"]) == 2
 
 
 def test_reported_revolutions_are_per_second(ship, turn30):
-    """Reports print the throttle value as n in 1/s (ident.cli) and store it as rps: the port
+    """Reports print the throttle value as n in 1/s (shipident.cli) and store it as rps: the port
     engine's 1940 rpm is 32.33 1/s."""
     assert turn30.rps == pytest.approx(1940.0 / 60.0, rel=1e-12)
 
 
 def test_yoshimura_surge_terms_near_kvlcc2_tank_values():
-    """The surge regressions (models.catamaran.yoshimura_surge) against the MMG standard's
+    """The surge regressions (shipident.models.catamaran.yoshimura_surge) against the MMG standard's
     KVLCC2 tank values (Yasukawa & Yoshimura 2015, ../shared/reference/kvlcc2_mmg_standard.yaml:
     X'_vv -0.040, X'_vr 0.002, X'_rr 0.011; L 320 m, B 58 m, Cb 0.8098, m'_y 0.223): a
     regression's scatter, so within 0.03 each; X'_vr only with its m'_y term (without it,
     -0.20). Two identical hulls give twice one hull's values (the demihull treatment)."""
-    from models.catamaran import yoshimura_surge
+    from shipident.models.catamaran import yoshimura_surge
 
     s = yoshimura_surge(320.0, 58.0, 0.8098, 0.223)
     for k, tank in (("X_vv", -0.040), ("X_vr", 0.002), ("X_rr", 0.011)):
@@ -465,13 +465,13 @@ def test_speed_dependence_flags_a_derivative_that_changes_sign(ship):
     Y_v_fn1 = 4.7 (the value a polynomial-form fit reached) the 1000 rpm zig-zag (Fn 0.09-0.22
     against Fn_ref 0.60) takes Y_v through zero; at 1.0 it stays negative; the built-in
     exponential form never changes sign; speed-independent derivatives are not listed."""
-    from ident.fit import speed_dependence
+    from shipident.fit import speed_dependence
 
     zz = "zigzag:30/30,n=5"
     slow = {"rpm": "1000/1000"}
     assert speed_dependence(ship, [simulate(ship, zz, conditions=slow)]) == {}
     fn_ref = ship.const["Fn_ref"]
-    poly = build_catamaran(speed_form="polynomial")
+    poly = build_ship("catamaran", speed_form="polynomial")
     for fn1, flips in ((4.7, True), (1.0, False)):
         mod = poly.with_params(Y_v_fn1=fn1)
         rec = speed_dependence(mod, [simulate(mod, zz, conditions=slow)])["Y_v"]
@@ -509,7 +509,7 @@ def test_cross_flow_integrals():
 
 
 def test_hoerner_coefficient():
-    """Hoerner's curve (models.empirical.HOERNER_CURVE): about 2 for a deep thin section, 0.83
+    """Hoerner's curve (shipident.models.empirical.HOERNER_CURVE): about 2 for a deep thin section, 0.83
     for the demihull's B/(2T) = 1.0, falling towards 0.56 for a wide flat one; interpolation
     hits the table points."""
     assert E.hoerner_cross_flow_cd(0.01, 1.0) == pytest.approx(1.9661)

@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from ident.cli import main
-from ident.registry import METRICS
+from shipident.cli import main
+from shipident.registry import METRICS
 
 
 def run(capsys, *argv):
@@ -108,7 +108,7 @@ def _subcommands(parser, prefix=()):
 
 def test_every_command_has_working_help(capsys):
     # a bare % in a help text makes --help itself a traceback (found in `study --help`)
-    from ident.cli import build_parser
+    from shipident.cli import build_parser
 
     paths = list(_subcommands(build_parser()))
     assert ("study", "particulars") in paths and ("fit",) in paths

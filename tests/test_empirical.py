@@ -4,7 +4,7 @@ derivative helper, the Kijima hull component and the resistance line.
 
 Reference values: the KVLCC2 MMG standard-method parameter set (Yasukawa & Yoshimura 2015,
 J. Mar. Sci. Technol. 20:37-52, from captive-model tests), as collected in
-../shared/reference/kvlcc2_mmg_standard.yaml; the particulars come from trialdata/kvlcc2.yaml.
+../shared/reference/kvlcc2_mmg_standard.yaml; the particulars come from shipident.trialdata/kvlcc2.yaml.
 An empirical regression is not expected to reproduce one ship's model tests exactly: each
 tolerance below is the deviation found when the formulas were written, rounded up, so that a
 test fails when a formula or a conversion changes, not when the regression is merely
@@ -17,10 +17,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ident.trials import load_trialset
-from models import Parameter, ParameterSet, Ship
-from models import empirical as E
-from models.mmg import smoothing_widths
+from shipident.models import Parameter, ParameterSet, Ship
+from shipident.models import empirical as E
+from shipident.models.mmg import smoothing_widths
+from shipident.trials import load_trialset
 
 # Yasukawa & Yoshimura 2015 KVLCC2 (captive-model) values, via the reference file.
 KVLCC2_MMG = {"Y_v": -0.315, "Y_r": 0.083, "N_v": -0.137, "N_r": -0.049, "Y_vrr": -0.391,

@@ -11,13 +11,26 @@ import numpy as np
 import pytest
 from scipy.special import i1, k1
 
-from models import ParameterSet, load_ship
-from models.environment import (FN_H_MAX, H_OVER_T_MIN, ISHERWOOD_ANGLES_DEG, IsherwoodWind,
-                                ShallowWaterHull, WaveDrift, depth_ratio, isherwood_coefficients,
-                                shallow_water_factors, shallow_water_validity, ursell_reflection,
-                                wave_drift, wave_parameters, wind_parameters)
-from models.mmg import MmgPropeller, MmgRudder
-from models.ship import CONTROLS, CORE_STATES, ENV, Context, Ship, flow
+from shipident.models import ParameterSet
+from shipident.models.environment import (
+    FN_H_MAX,
+    H_OVER_T_MIN,
+    ISHERWOOD_ANGLES_DEG,
+    IsherwoodWind,
+    ShallowWaterHull,
+    WaveDrift,
+    depth_ratio,
+    isherwood_coefficients,
+    shallow_water_factors,
+    shallow_water_validity,
+    ursell_reflection,
+    wave_drift,
+    wave_parameters,
+    wind_parameters,
+)
+from shipident.models.mmg import MmgPropeller, MmgRudder
+from shipident.models.ship import CONTROLS, CORE_STATES, ENV, Context, Ship, flow
+from shipident.ships import load_ship
 
 DEG = math.pi / 180
 G = 9.81
@@ -52,7 +65,7 @@ def env_ship(base, dims, env_params):
 
 
 def component_function(component, params, const):
-    """A casadi Function (x, u, p, e) -> [X, Y, N] of one component behind models.ship.flow."""
+    """A casadi Function (x, u, p, e) -> [X, Y, N] of one component behind shipident.models.ship.flow."""
     xs = ca.SX.sym("x", len(CORE_STATES))
     us = ca.SX.sym("u", len(CONTROLS))
     ps = ca.SX.sym("p", len(params))
@@ -457,7 +470,7 @@ def test_lackenby_speed_loss():
     0.1242 (A_M/h^2 - 0.05) + 1 - sqrt(tanh(g h/V^2)) within the documented smoothing
     (6e-4 at the A_M/h^2 = 0.05 kink, < 1e-4 away from it); the resistance factor grows as the
     water gets shallower and the ship faster; slopes finite at rest and in deep water."""
-    from models.environment import lackenby_resistance_factor, lackenby_speed_loss
+    from shipident.models.environment import lackenby_resistance_factor, lackenby_speed_loss
     T, B = 2.7, 9.5  # HERSO 1 (seed 002 Table 1)
     A_M = 0.99 * B * T
     for U in (0.0, 1.0, 3.0, 10.0):
@@ -485,8 +498,8 @@ def test_lackenby_speed_loss():
 def test_shallow_water_wraps_any_hull_reading_the_names(dims, base):
     """The wrapper scales exactly the corrected names the wrapped hull reads, keeps its name
     and parameters, and refuses a hull that reads none of them."""
-    from models.parameters import Parameter
-    from models.ship import Component
+    from shipident.models.parameters import Parameter
+    from shipident.models.ship import Component
 
     class SwayOnly(Component):
         name = "toy_hull"

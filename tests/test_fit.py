@@ -8,13 +8,12 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-import ident.fit as F
-from ident.cli import main
-from ident.fit import convex_step, fit, forward_objective, priors_for, select_data
-from ident.synth import synth_trialset, write_synth
-from ident.trials import load_trialset
-from models import load_ship
-from models.ships import build_kvlcc2
+import shipident.fit as F
+from shipident.cli import main
+from shipident.fit import convex_step, fit, forward_objective, priors_for, select_data
+from shipident.ships import build_ship, load_ship
+from shipident.synth import synth_trialset, write_synth
+from shipident.trials import load_trialset
 
 FREE = ["Y_v", "Y_r", "N_v", "N_r", "N_rrr", "m_y"]
 SPECS = ["turn:35", "turn:-35", "zigzag:10/10", "zigzag:20/20"]
@@ -70,7 +69,7 @@ def test_unidentifiable_parameter_is_named(twin_file):
 
 
 def test_froude_dependent_derivative_from_two_speeds(tmp_path):
-    ship = build_kvlcc2("kvlcc2_l7", speed_dependent=("N_r",))
+    ship = build_ship("kvlcc2_l7", speed_dependent=("N_r",))
     truth = {"N_r": -0.049 * 1.1, "N_r_fn1": 3.0}
     specs = ["turn:35", "zigzag:20/20", "turn:35", "zigzag:20/20"]
     conds = [{"u0": 1.179}, {"u0": 1.179}, {"u0": 0.7}, {"u0": 0.7}]

@@ -15,13 +15,20 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-import models.ships
-from ident.errors import UserError
-from ident.simulate import simulate
-from ident.trials import load_trialset
-from models.herso import (
-    BUILDERS, RUDDER_HEIGHT, build_herso1, kq_quadratic, power_limited_revolutions, top_speed)
-from models.inland import RUDDER_PARAMS
+import shipident.models.ships
+from shipident.errors import UserError
+from shipident.models.herso import (
+    BUILDERS,
+    RUDDER_HEIGHT,
+    build_herso1,
+    kq_quadratic,
+    power_limited_revolutions,
+    top_speed,
+)
+from shipident.models.inland import RUDDER_PARAMS
+from shipident.ships import build_ship, load_ship
+from shipident.simulation import simulate
+from shipident.trials import load_trialset
 
 DEG = math.pi / 180
 KMH = 1 / 3.6
@@ -35,7 +42,7 @@ def trialset():
 
 @pytest.fixture(scope="module")
 def ships():
-    return {c: build_herso1("herso1", c) for c in range(1, 6)}
+    return {c: build_ship("herso1", c) for c in range(1, 6)}
 
 
 def state(ship, u=0.0, v=0.0, r=0.0, delta=0.0):
@@ -46,21 +53,20 @@ def state(ship, u=0.0, v=0.0, r=0.0, delta=0.0):
 
 # -- building and the cases ----------------------------------------------------------------
 
-def test_registered_builder_and_load_ship(monkeypatch):
+def test_registered_builder_and_load_ship():
     assert BUILDERS == {"herso1": build_herso1}
-    monkeypatch.setitem(models.ships._BUILDERS, "herso1", build_herso1)
-    monkeypatch.setattr(models.ships, "_CACHE", {})
-    ship = models.ships.load_ship("herso1", case=3)
+    assert shipident.models.ships._BUILDERS["herso1"] is build_herso1
+    ship = load_ship("herso1", case=3)
     assert ship.name == "herso1" and ship.case == 3
     assert ship.params["A_R"].value == 6.5
 
 
 def test_no_case_means_case_1_and_unknown_cases_are_user_errors():
-    ship = build_herso1("herso1", None)
+    ship = build_ship("herso1", None)
     assert ship.case == 1 and "no case given" in ship.title
     for bad in (0, 6, "2", True, 2.0):
         with pytest.raises(UserError, match="case"):
-            build_herso1("herso1", bad)
+            build_ship("herso1", bad)
 
 
 def test_case_2_is_longer_and_heavier(ships):
@@ -252,7 +258,7 @@ def test_finite_at_rest_and_astern(ships, u, v, r, n, ft):
 
 @pytest.mark.parametrize("case", [1, 3, 4])
 def test_jet_rudder_force_is_the_turned_thrust(ships, case):
-    # Momentum theory (models.herso.momentum_bound_k_slip): at bollard the rudder at hard over
+    # Momentum theory (shipident.models.herso.momentum_bound_k_slip): at bollard the rudder at hard over
     # turns the nozzle jet, of momentum flux T, through its angle: Y_R = -T sin(35 deg). At
     # u = 0 the whole rudder inflow is the slipstream, so this holds to round-off.
     ship = ships[case]

@@ -1,4 +1,4 @@
-"""IMO MSC.137(76) limits, criteria rows and applicability (ident.imo).
+"""IMO MSC.137(76) limits, criteria rows and applicability (shipident.imo).
 
 Lengths and speeds are chosen so that L/V is an exact binary number where a boundary is tested
 (300/30 = 10, 300/10 = 30, 200/10 = 20), so "exactly at the boundary" means exactly.
@@ -6,9 +6,8 @@ Lengths and speeds are chosen so that L/V is an exact binary number where a boun
 
 import pytest
 
-from ident.errors import UserError
-from ident.imo import applicability, imo_criteria, imo_limits
-
+from shipident.errors import UserError
+from shipident.imo import applicability, imo_criteria, imo_limits
 
 # --------------------------------------------------------------------------- limits
 

@@ -12,15 +12,28 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ident.trials import load_trialset
-from models.inland import (
-    NU_FRESH_15C, RUDDER_PARAMS, CoefficientRudder, CrossFlowHull, HoltropHull,
-    added_inertia_yaw, added_mass_surge, aspect_ratio_lift_slope, cross_flow_hull_parameters,
-    holtrop_mennen_1982, ittc57_cf, momentum_thickness_added_masses, rudder_coefficients,
-    rudder_parameters, slipstream_area_fraction, ufc_deep_water_lateral_drag)
-from models.mmg import smoothing_widths
-from models.parameters import Parameter, ParameterSet
-from models.ship import Component, Ship
+from shipident.models.inland import (
+    NU_FRESH_15C,
+    RUDDER_PARAMS,
+    CoefficientRudder,
+    CrossFlowHull,
+    HoltropHull,
+    added_inertia_yaw,
+    added_mass_surge,
+    aspect_ratio_lift_slope,
+    cross_flow_hull_parameters,
+    holtrop_mennen_1982,
+    ittc57_cf,
+    momentum_thickness_added_masses,
+    rudder_coefficients,
+    rudder_parameters,
+    slipstream_area_fraction,
+    ufc_deep_water_lateral_drag,
+)
+from shipident.models.mmg import smoothing_widths
+from shipident.models.parameters import Parameter, ParameterSet
+from shipident.models.ship import Component, Ship
+from shipident.trials import load_trialset
 
 DEG = math.pi / 180
 STALL_WIDTH = 4 * DEG  # CoefficientRudder's default
@@ -37,7 +50,7 @@ def herso():
 
 @pytest.fixture(scope="module")
 def hull(herso):
-    # Particulars from trialdata/herso1.yaml; C_M, C_WP and lcb are not in the seed: assumed
+    # Particulars from shipident.trialdata/herso1.yaml; C_M, C_WP and lcb are not in the seed: assumed
     # for a box-like Johann Welker hull (nearly rectangular midship section, full waterplane,
     # centre of buoyancy slightly forward).
     return HoltropHull(L=herso["LWL_m"], B=herso["B_m"], T_F=herso["T_m"], T_A=herso["T_m"],

@@ -1,4 +1,4 @@
-"""Metric definitions of ident.metrics on hand-made trajectories with known answers.
+"""Metric definitions of shipident.metrics on hand-made trajectories with known answers.
 
 Each trajectory is built analytically (positions, heading and velocities from closed forms), so
 the expected metric is known independently of the code under test; where the closed form has
@@ -13,14 +13,22 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import cumulative_trapezoid, quad
 from scipy.optimize import brentq
 
-from ident.metrics import (compute_metrics, crossing_time, fit_circle, geometric_turning_radius,
-                           pitch_columns, track_length, value_at)
-from ident.registry import METRICS, PRODUCES
-from ident.specs import parse_spec
+from shipident.metrics import (
+    compute_metrics,
+    crossing_time,
+    fit_circle,
+    geometric_turning_radius,
+    pitch_columns,
+    track_length,
+    value_at,
+)
+from shipident.registry import METRICS, PRODUCES
+from shipident.specs import parse_spec
 
 L = 100.0
 DEG = math.pi / 180.0

@@ -9,9 +9,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ident.errors import UserError
-from models import Parameter, ParameterSet, known_ships, load_ship
-from models.ships import build_kvlcc2
+from shipident.errors import UserError
+from shipident.models import Parameter, ParameterSet, known_ships
+from shipident.ships import build_ship, load_ship
 
 SHIPS = ("kvlcc2_l7", "kvlcc2")
 CORE = ("u", "v", "r", "x0", "y0", "psi", "delta")
@@ -358,12 +358,12 @@ def _turn_metrics(hist, L):
 
 
 def test_smoothing_moves_manoeuvre_little(l7):
-    """The documented smoothing widths (models.mmg.smoothing_widths) against widths 100x
+    """The documented smoothing widths (shipident.models.mmg.smoothing_widths) against widths 100x
     smaller: 35 deg turn advance and tactical diameter, and a 20 deg rudder reversed every
     L/U * 5 (a zig-zag-like history), move by less than 1e-4 relative (DESIGN.md: smoothing
     must not move a manoeuvre metric by more than its tolerance)."""
     c = l7.const
-    sharp = build_kvlcc2("kvlcc2_l7", smoothing={"U_eps": c["U_eps"] / 100,
+    sharp = build_ship("kvlcc2_l7", smoothing={"U_eps": c["U_eps"] / 100,
                                                  "n_eps": c["n_eps"] / 100,
                                                  "beta_eps": c["beta_eps"] / 100,
                                                  "slip_floor": c["slip_floor"] / 1e4})

@@ -22,11 +22,20 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ident.errors import UserError
-from models.parameters import Parameter
-from models.plant import (LEVER_EPS, LEVER_NODES, N_EPS, Plant, dead_zone, plant_parameters,
-                          smooth_max, smooth_min, smooth_table)
-from models.ship import Component, Ship
+from shipident.errors import UserError
+from shipident.models.parameters import Parameter
+from shipident.models.plant import (
+    LEVER_EPS,
+    LEVER_NODES,
+    N_EPS,
+    Plant,
+    dead_zone,
+    plant_parameters,
+    smooth_max,
+    smooth_min,
+    smooth_table,
+)
+from shipident.models.ship import Component, Ship
 
 P_RATED, N_RATED, D_P = 17e6, 127.0 / 60.0, 5.2  # a Ship-1-sized plant (roro1.yaml, assumed)
 Q_RATED = P_RATED / (2 * math.pi * N_RATED)
@@ -95,7 +104,7 @@ def toy_ship(shafts=1, mode="combinator", load=(0.85,), overrides=None, approach
 
 
 def rk4_step(rhs):
-    """Classical RK4 step (x, u, p, e, h) -> x_next, as the simulator's (ident.simulate)."""
+    """Classical RK4 step (x, u, p, e, h) -> x_next, as the simulator's (shipident.simulate)."""
     x, u = ca.SX.sym("x", rhs.size1_in(0)), ca.SX.sym("u", rhs.size1_in(1))
     p, e, h = ca.SX.sym("p", rhs.size1_in(2)), ca.SX.sym("e", rhs.size1_in(3)), ca.SX.sym("h")
     k1 = rhs(x, u, p, e)

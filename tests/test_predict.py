@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from ident.cli import main
-from ident.synth import synth_trialset, write_synth
+from shipident.cli import main
+from shipident.synth import synth_trialset, write_synth
 
 
 @pytest.fixture(scope="module")
@@ -75,8 +75,8 @@ def test_predict_refuses_setting_a_fitted_parameter(fitted, capsys):
 def test_fitted_parameters_carry_over_to_another_case_as_ratios():
     """HERSO 1 retrofits: a parameter fitted on case 1 goes to case 2 as its ratio to the
     case-1 prior times the case-2 prior (the estimates carry what the retrofit changes)."""
-    from ident.predict import FittedModel
-    from models import load_ship
+    from shipident.predict import FittedModel
+    from shipident.ships import load_ship
 
     p1 = load_ship("herso1", case=1).params
     p2 = load_ship("herso1", case=2).params

@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 import yaml
 
-from ident.errors import UserError
-from models import Parameter, Ship
-from models import propulsors as P
-from models.mmg import MmgHull, MmgPropeller, MmgRudder, smoothing_widths
-from models.ship import Component
+from shipident.errors import UserError
+from shipident.models import Parameter, Ship
+from shipident.models import propulsors as P
+from shipident.models.mmg import MmgHull, MmgPropeller, MmgRudder, smoothing_widths
+from shipident.models.ship import Component
 
 REF = yaml.safe_load((Path(__file__).parent / "data" / "propulsors" /
                       "reference_values.yaml").read_text())
@@ -647,8 +647,9 @@ def test_corrected_four_quadrant_reproduces_the_mmg_propeller_ship(kvlcc2_known)
     quadrant series corrected to the KVLCC2 K_T polynomial (with the MMG wake model): the same
     self-propulsion revolutions and the same accelerations in a turn (1e-4 relative: the
     correction's fit and the smoothing floors differ), but valid astern."""
-    from ident.trials import load_trialset
-    from models.ships import _kvlcc2_parameters, load_ship
+    from shipident.models.ships import _kvlcc2_parameters
+    from shipident.ships import load_ship
+    from shipident.trials import load_trialset
 
     mmg = load_ship("kvlcc2_l7")
     ts = load_trialset("kvlcc2_l7")

@@ -9,8 +9,8 @@ import subprocess
 
 import pytest
 
-from ident.cli import main
-from ident.synth import synth_trialset, write_synth
+from shipident.cli import main
+from shipident.synth import synth_trialset, write_synth
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
@@ -72,7 +72,7 @@ def test_report_judges_the_goodness_of_fit(fit_dir, tmp_path):
     when the data are not reproduced within their sigmas."""
     import json
 
-    from ident.report import write_report
+    from shipident.report import write_report
 
     rec = json.loads((fit_dir / "fit.json").read_text())
     from pathlib import Path
@@ -90,7 +90,7 @@ def test_report_says_when_a_speed_dependent_derivative_changes_sign(fit_dir, tmp
     import json
     from pathlib import Path
 
-    from ident.report import write_report
+    from shipident.report import write_report
 
     rec = json.loads((fit_dir / "fit.json").read_text())
     page = Path(write_report(rec, str(tmp_path / "plain"))).read_text()
@@ -108,7 +108,7 @@ def test_report_checks_the_trial_files_targets(fit_dir, tmp_path):
     import json
     from pathlib import Path
 
-    from ident.report import target_checks, write_report
+    from shipident.report import target_checks, write_report
 
     rec = json.loads((fit_dir / "fit.json").read_text())
     assert rec["targets"] == {}

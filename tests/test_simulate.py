@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 import yaml
 
-import ident.simulate as S
-from ident.errors import ManoeuvreError, UserError
-from ident.sensitivity import first_event_gradient
-from ident.simulate import Integrator, simulate, simulate_many
-from models import load_ship
+import shipident.simulation as S
+from shipident.errors import ManoeuvreError, UserError
+from shipident.sensitivity import first_event_gradient
+from shipident.ships import load_ship
+from shipident.simulation import Integrator, simulate, simulate_many
 
 U0, RPS = 1.179, 11.851462286786361  # KVLCC2 L7: SIMMAN Fn 0.142, self-propulsion at U0
 REF = yaml.safe_load((Path(__file__).parent / "data" / "kvlcc2_l7_shipmmg.yaml").read_text())

@@ -8,8 +8,8 @@ import re
 import pytest
 import yaml
 
-from ident.cli import main
-from ident.synth import synth_trialset, write_synth
+from shipident.cli import main
+from shipident.synth import synth_trialset, write_synth
 
 
 @pytest.fixture(scope="module")
@@ -99,17 +99,16 @@ def test_particulars_study_refits_each_variant(herso_dir):
 
 def test_particulars_variant_files_scale_the_particular(herso_dir):
     out, _ = herso_dir
-    from ident.trials import load_trialset, substituted
-    from models.ships import build_ship
+    from shipident.ships import build_ship_from
+    from shipident.trials import load_trialset
 
     path = out / "variants" / "Lpp_m_+10pct" / "herso1.yaml"
     doc = yaml.safe_load(path.read_text())
     base = load_trialset("herso1")
     assert doc["particulars"]["Lpp_m"]["value"] == pytest.approx(1.1 * base.particulars["Lpp_m"].value)
-    with substituted("herso1", path):
-        ship = build_ship("herso1", 1)
+    ship = build_ship_from(load_trialset(path), 1)
     assert ship.particulars["Lpp_m"] == pytest.approx(1.1 * base.particulars["Lpp_m"].value)
-    # outside the context the shipped file is back
+    # the shipped file is untouched
     assert load_trialset("herso1").particulars["Lpp_m"].value == base.particulars["Lpp_m"].value
 
 
@@ -137,8 +136,8 @@ def test_particulars_study_rejects_an_unknown_particular(herso_dir, tmp_path, ca
 def test_a_refit_that_fails_from_the_prior_starts_from_the_nominal_fit(loo_dir, monkeypatch):
     """A study's refit that fails from the prior start is repeated from the nominal fit's
     values, and the record says which start it used."""
-    import ident.studies as S
-    from ident.errors import SolveError
+    import shipident.studies as S
+    from shipident.errors import SolveError
 
     path, _ = loo_dir
     real = S._fit

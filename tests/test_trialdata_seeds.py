@@ -1,6 +1,6 @@
 """The seed ships' trial files hold the seed papers' numbers, as written, with their units.
 
-Contract checked: `ident.trials.load_trialset(NAME).records()` (the `shipident trials show
+Contract checked: `shipident.trials.load_trialset(NAME).records()` (the `shipident trials show
 NAME --json` records of ../shared/CONTRACT.md) reports every number of the seed tables with
 the unit as written, the right kind (sea trial or the paper's own simulation), and the target
 converted to the registry unit (`L` = the set's Lpp_m, knots and km/h to m/s).
@@ -14,12 +14,12 @@ CI=true a missing directory fails.
 
 import os
 import re
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import pytest
 
-from ident.trials import list_trialsets, load_trialset
+from shipident.trials import list_trialsets, load_trialset
 
 SEEDS = Path(__file__).resolve().parents[2] / "shared" / "seeds"
 SEED_FILES = {
@@ -95,7 +95,7 @@ def num(text):
     return float(text.replace(",", ""))
 
 
-@lru_cache(maxsize=None)
+@cache
 def trialset(name):
     return load_trialset(name)
 
@@ -419,7 +419,7 @@ SEED_CHECKS = {
 }
 
 
-@lru_cache(maxsize=None)
+@cache
 def _seed_file(seed):
     return (SEEDS / SEED_FILES[seed]).read_text(encoding="utf-8")
 

@@ -13,9 +13,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ident.cli import main
-from ident.errors import TrialDataError, UserError
-from ident.trials import list_trialsets, load_trialset, parse_trialset
+from shipident.cli import main
+from shipident.errors import TrialDataError, UserError
+from shipident.trials import list_trialsets, load_trialset, parse_trialset
 
 GOOD = {
     "schema": 1,
@@ -320,7 +320,7 @@ def test_bad_fit_soft_or_forward(tmp_path, fit, fragments):
 def test_fit_soft_and_forward_select_their_trials(tmp_path):
     """A soft target joins a sea-trial fit with its record's own sigma; an unknown trial named
     in fit.soft or fit.forward is one UserError naming the key."""
-    from ident.fit import fit_selection
+    from shipident.fit import fit_selection
 
     doc = copy.deepcopy(GOOD)
     doc["trials"][1]["measured"].append(

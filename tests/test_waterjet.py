@@ -4,7 +4,7 @@ starboard), the reversing bucket, the servos' rates, the engine lag, mirror symm
 values at rest and astern, exact derivatives, and the prior's consistency with the assumed
 speed and installed power of trialdata/catamaran.yaml.
 
-The test ship: KijimaHull with Kijima's derivatives for the two demihulls (models.empirical),
+The test ship: KijimaHull with Kijima's derivatives for the two demihulls (shipident.models.empirical),
 the resistance coefficient R'_0 of the waterjet prior at the assumed 22 kn, Clarke/Soding
 added masses, and Waterjets(2) with catamaran_waterjet_parameters. Its surge terms X'_vv,
 X'_vr, X'_rr are zero (assumed for the test: they do not enter straight-line or initial-turn
@@ -17,12 +17,17 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ident.trials import load_trialset
-from models import Parameter, ParameterSet, Ship
-from models import empirical as E
-from models.mmg import smoothing_widths
-from models.waterjet import (KNOT, Waterjets, catamaran_prior, catamaran_waterjet_parameters,
-                             flow_for_thrust)
+from shipident.models import Parameter, ParameterSet, Ship
+from shipident.models import empirical as E
+from shipident.models.mmg import smoothing_widths
+from shipident.models.waterjet import (
+    KNOT,
+    Waterjets,
+    catamaran_prior,
+    catamaran_waterjet_parameters,
+    flow_for_thrust,
+)
+from shipident.trials import load_trialset
 
 DEG = math.pi / 180
 
@@ -50,7 +55,7 @@ def _build(part, helm=True):
     P = Parameter
     params = E.kijima_parameters(L, b, d, Cb, mass, rho, am["m_x"], n_hulls=2,
                                  where="trialdata/catamaran.yaml")
-    params += [P("R_0", prior["R_0"], "-", 0, None, "models.waterjet.catamaran_prior"),
+    params += [P("R_0", prior["R_0"], "-", 0, None, "shipident.models.waterjet.catamaran_prior"),
                P("X_vv", 0.0, "-", None, None, a), P("X_vr", 0.0, "-", None, None, a),
                P("X_rr", 0.0, "-", None, None, a),
                P("m_x", am["m_x"], "-", 0, None, E.SODING),

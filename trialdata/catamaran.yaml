@@ -252,7 +252,7 @@ readings:
   - "Sea-trial sigmas (overshoot 2 deg, turning 5 %, stopping 10 %) are assumed measurement uncertainties, the fit's defaults."
 fit:
   note: >-
-    Issue 6 set-up (hull: models.catamaran.CatamaranHull). Free: the yaw derivatives and their
+    Issue 6 set-up (hull: shipident.models.catamaran.CatamaranHull). Free: the yaw derivatives and their
     Froude-number dependence, and that of the sway derivative Y_v (the seed's derivatives
     'amended in term of the speed'; the trials' overshoots fall with rpm at 1940 and after the
     first overshoot there, and rise at 1000 rpm, which speed-independent derivatives cannot
@@ -272,7 +272,7 @@ fit:
     point. The paper's simulated speed loss (40 %, sigma 25 %) and acceleration time (50 s,
     sigma 30 %) are in the fit as soft targets (`soft`).
     Status 2026-12-17 (session 5), speed dependence in the exponential form
-    (models.catamaran.SPEED_FORM: NAME exp(fn1 dFn + fn2 dFn^2), which cannot change sign):
+    (shipident.models.catamaran.SPEED_FORM: NAME exp(fn1 dFn + fn2 dFn^2), which cannot change sign):
     converges (75 least-squares iterations and one polish step, 67 s), verified; chi2 36.8 on
     10.6 effective dof = 3.49 per dof against the target of 2 (MISSED); largest |z| 2.87, no
     residual beyond 3 sigma (met). 1940 rpm overshoots 13, 5, 5, 7, 6 deg measured, 7.3, 9.0,

@@ -42,7 +42,7 @@ def _runs():
 def record():
     """Every run's metrics (or the class and message of its error), keyed by a readable id."""
     from shipident.errors import ShipidentError
-    from shipident.simulate import simulate
+    from shipident.simulation import simulate
 
     table = {}
     for ship, case, spec, kw, label in _runs():

@@ -6,7 +6,7 @@ integrated with the classical fourth-order Runge-Kutta scheme at a fixed step of
 Illinois method on a partial RK4 step, so an event time is accurate to `EVENT_TOL` seconds,
 far inside the contract's 0.01 s; the state at the event is inserted into the trajectory as
 its own row (column `event`), so the metrics, which interpolate linearly, are exact there.
-With a C compiler the whole phase chain runs in compiled code (`ident.phasedriver`);
+With a C compiler the whole phase chain runs in compiled code (`shipident.phasedriver`);
 without one, in Python over CasADi's virtual machine, many steps per call (`mapaccum`).
 
 Fixed-step RK4 is used rather than CVODES with event detection because casadi's integrator
@@ -19,9 +19,7 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
-import types
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -35,6 +33,9 @@ from .manoeuvres import DEG, accel_protocol, build_protocol
 from .metrics import compute_metrics
 from .specs import ManoeuvreSpec, parse_spec
 
+#: units of the trajectory's columns (SimulationResult.to_pandas)
+COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
+                "psi": "rad", "delta": "rad", "U": "m/s", "event": "", "phase": ""}
 STEPS_PER_LENGTH = 25  # RK4 steps per L/U: metrics within 3e-4 relative of 160 steps (KVLCC2 L7)
 CHUNK = 64  # steps per call of the compiled integrator
 EVENT_TOL = 1e-5  # s, event time tolerance of the root refinement
@@ -98,7 +99,7 @@ class Integrator:
     available CasADi's virtual machine runs them and `compiled` is False.
     `step(x, u, p, e, h)` and `sweep(x, u, p, e, h)` (CHUNK steps, states as nx x CHUNK) are
     FastCall wrappers; `step_function` and `sweep_function` are the CasADi Functions; `driver`
-    (ident.phasedriver, compiled into the same library; None without a compiler) runs whole
+    (shipident.phasedriver, compiled into the same library; None without a compiler) runs whole
     phase chains in C.
     """
 
@@ -209,8 +210,26 @@ class SimulationResult:
                 "events": [{"name": n, "t_s": t, "phase": ph} for n, t, ph in self.events],
                 "notes": self.notes}
 
+    def to_pandas(self) -> pd.DataFrame:
+        """The trajectory as a DataFrame, one row per step plus one per event; the unit of
+        each column is in ``frame.attrs["units"]`` (SI: m, s, rad, m/s, rad/s; plant states
+        as their models define them)."""
+        frame = self.trajectory.copy()
+        frame.attrs["units"] = {c: COLUMN_UNITS.get(c, "") for c in frame.columns}
+        return frame
+
     def plot(self, path=None):
-        """Track and time histories; saved to `path` (PNG) if given. Returns the figure."""
+        """Track and time histories; saved to `path` (PNG) if given.
+
+        Parameters
+        ----------
+        path : str, optional
+            Where to save the figure (PNG).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
         from .plots import plot_simulation
 
         return plot_simulation(self, path)
@@ -218,7 +237,7 @@ class SimulationResult:
 
 def _resolve_ship(ship, case):
     if isinstance(ship, str):
-        from models import load_ship
+        from .ships import load_ship
 
         return load_ship(ship, case=case)
     return ship
@@ -543,7 +562,7 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
     if not steady:
         notes.append("approach not steady: the approach speed and the throttle were both given")
     if cond.depth is not None:
-        from models.environment import shallow_water_validity
+        from shipident.models.environment import shallow_water_validity
 
         check = shallow_water_validity(U0, cond.depth, ship.const["d"], ship.L)
         notes.extend(f"shallow water: {m}" for m in check["messages"])
@@ -626,15 +645,3 @@ def simulate_many(ship, runs, case=None, processes=None):
     from .batch import simulate_batch
 
     return simulate_batch(ship, runs, case=case, processes=processes)
-
-
-class _CallableModule(types.ModuleType):
-    """`ident.simulate(...)` is the function even after this module was imported: importing
-    `ident.simulate` binds the module to the package attribute of the same name, so the
-    module forwards calls to its `simulate` function."""
-
-    def __call__(self, *args, **kwargs):
-        return simulate(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableModule
