@@ -1,4 +1,4 @@
-"""`python -m ident` is the `shipident` command."""
+"""`python -m shipident` is the `shipident` command."""
 
 import sys
 

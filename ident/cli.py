@@ -1,4 +1,6 @@
-"""The `shipident` command line (docs/cli.md: the command-line and JSON contract).
+"""The `shipident` command line: ship manoeuvring models from sea-trial tables.
+
+The command-line and JSON contract is docs/cli.md.
 
 Every error a user can cause ends in one line on stderr and the contract's exit code; a
 traceback here is a bug.

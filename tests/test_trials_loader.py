@@ -214,7 +214,7 @@ def test_cli_unknown_option_is_a_user_error(capsys):
 
 
 def test_console_script_runs_without_traceback():
-    out = subprocess.run([sys.executable, "-m", "ident", "trials", "show", "nope"],
+    out = subprocess.run([sys.executable, "-m", "shipident", "trials", "show", "nope"],
                          capture_output=True, text=True, check=False)
     assert out.returncode == 1
     assert "Traceback" not in out.stderr and "nope" in out.stderr
