@@ -40,8 +40,8 @@ def _run_range(bounds):
 
 
 def simulate_batch(ship, runs, case=None, processes=None):
-    """See `shipident.simulation.simulate_many`. `processes`: worker processes (default: one per core
-    for batches of at least PARALLEL_MIN_RUNS runs, else none)."""
+    """See `shipident.simulation.simulate_many`. `processes`: worker processes (default: one
+    per core for batches of at least PARALLEL_MIN_RUNS runs, else none)."""
     ship = _resolve_ship(ship, case)
     runs = [{"manoeuvre": r} if isinstance(r, str) else dict(r) for r in runs]
     for r in runs:
@@ -56,6 +56,7 @@ def simulate_batch(ship, runs, case=None, processes=None):
             out = _run_range((0, len(runs)))
         else:
             # Build the integrator before forking, so every worker inherits the compiled code.
+            # (Imported here: shipident.simulation imports this module for simulate_many.)
             from .simulation import Integrator
 
             Integrator.of(ship)

@@ -12,7 +12,7 @@ import casadi as ca
 import numpy as np
 
 from .errors import UserError
-from .simulation import Integrator, prepare
+from .simulation import Integrator, _Run, prepare
 
 _EXPR = {"x0": "x0", "y0": "y0", "psi": "psi", "u": "u", "v": "v", "r": "r"}
 
@@ -29,8 +29,6 @@ def first_event_gradient(ship, manoeuvre, quantity, names, u0, rps, **kw):
     ship = setup.ship
     integ = Integrator.of(ship)
     phase = setup.protocol.phases[0]
-    from .simulation import _Run
-
     run = _Run(ship, integ, setup.p, setup.e, setup.u_base, setup.h)
     run.phase(setup.x0.copy(), 0.0, phase)
     t_ev = run.events[0][1]
@@ -54,7 +52,8 @@ def first_event_gradient(ship, manoeuvre, quantity, names, u0, rps, **kw):
     theta = ca.MX.sym("theta")
     x_ev = integ.step_sx(x, u, p, e, theta * h)
     ev = phase.event
-    g = (ca.hypot(x_ev[idx["u"]], x_ev[idx["v"]]) if ev.expr == "U" else x_ev[idx[ev.expr]]) - ev.level
+    speed = ca.hypot(x_ev[idx["u"]], x_ev[idx["v"]])
+    g = (speed if ev.expr == "U" else x_ev[idx[ev.expr]]) - ev.level
     target = theta * h + k_steps * h if quantity == "t" else x_ev[idx[_EXPR[quantity]]]
     f = ca.Function("f", [q, theta], [g, target, ca.jacobian(g, q), ca.jacobian(g, theta),
                                       ca.jacobian(target, q), ca.jacobian(target, theta)])

@@ -9,6 +9,7 @@ import yaml
 
 from .errors import UserError
 from .registry import METRICS, PRODUCES
+from .ships import load_ship
 from .simulation import simulate
 from .trials import load_trialset, resolve
 
@@ -28,8 +29,6 @@ def synth_trialset(ship_name, manoeuvres, conditions=None, overrides=None, name=
     the particulars); per_manoeuvre: a list of condition mappings, one per manoeuvre,
     overriding `conditions`.
     """
-    from .ships import load_ship
-
     ship = ship or load_ship(ship_name, case=case)
     base = load_trialset(ship_name)
     base_doc = yaml.safe_load(resolve(ship_name).read_text())
