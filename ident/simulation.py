@@ -562,7 +562,7 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
     if not steady:
         notes.append("approach not steady: the approach speed and the throttle were both given")
     if cond.depth is not None:
-        from shipident.models.environment import shallow_water_validity
+        from shipident.models.shallow_water import shallow_water_validity
 
         check = shallow_water_validity(U0, cond.depth, ship.const["d"], ship.L)
         notes.extend(f"shallow water: {m}" for m in check["messages"])

@@ -90,17 +90,10 @@ from shipident.errors import UserError
 
 from . import empirical as E
 from .empirical import SPEED_FORMS, speed_dependent, speed_dependent_parameters
-from .environment import (
-    IsherwoodWind,
-    ShallowWaterHull,
-    WaveDrift,
-    shallow_water_validity,
-    wave_parameters,
-    wind_parameters,
-)
 from .mmg import smoothing_widths
 from .operation import Event, Operation
 from .parameters import Parameter, ParameterSet
+from .shallow_water import ShallowWaterHull, shallow_water_validity
 from .ship import Component, Ship
 from .waterjet import (
     ALLISON,
@@ -111,6 +104,8 @@ from .waterjet import (
     catamaran_prior,
     catamaran_waterjet_parameters,
 )
+from .waves import WaveDrift, wave_parameters
+from .wind import IsherwoodWind, wind_parameters
 
 KNOT = 1852.0 / 3600.0
 DEG = math.pi / 180.0

@@ -48,37 +48,30 @@ import numpy as np
 
 from shipident.errors import UserError
 
+from .fourquadrant import (
+    FOURQ_B4_70,
+    Corrected4Q,
+    Rotated,
+    design_characteristic,
+    first_quadrant,
+    pitch_angle,
+)
 from .inland import CITATIONS as INLAND_CITATIONS
 from .inland import (
-    NU_FRESH_15C,
     CoefficientRudder,
     CrossFlowHull,
-    HoltropHull,
     cross_flow_hull_parameters,
-    holtrop_mennen_1982,
-    ittc57_cf,
     momentum_thickness_added_masses,
     rudder_coefficients,
     rudder_parameters,
     slipstream_area_fraction,
 )
 from .mmg import smooth_switch, smoothing_widths, soft_floor
+from .openwater import Ka470Nozzle19A, pump_propeller_scenario
 from .operation import ShaftOperation
 from .parameters import Parameter, ParameterSet
-from .propulsors import (
-    FOURQ_B4_70,
-    BowThruster,
-    Corrected4Q,
-    Ka470Nozzle19A,
-    Rotated,
-    ShaftPropellers,
-    bow_thruster_parameters,
-    design_characteristic,
-    first_quadrant,
-    pitch_angle,
-    pump_propeller_scenario,
-    shaft_parameters,
-)
+from .propulsors import BowThruster, ShaftPropellers, bow_thruster_parameters, shaft_parameters
+from .resistance import NU_FRESH_15C, HoltropHull, holtrop_mennen_1982, ittc57_cf
 from .ship import Component, Ship
 
 KMH = 1.0 / 3.6

@@ -93,13 +93,15 @@ from scipy.optimize import brentq
 
 from shipident.errors import UserError
 
+from .cpp import BladeElementCPP
 from .empirical import clarke_added_masses, kijima_derivatives
-from .inland import NU_SEA_15C, HoltropHull, holtrop_mennen_1982
 from .mmg import MmgHull, MmgRudder, smoothing_widths
 from .operation import Operation
 from .parameters import Parameter, ParameterSet
-from .plant import Plant, plant_parameters
-from .propulsors import BladeElementCPP, ShaftPropellers, shaft_parameters
+from .plant import Plant
+from .plant_defaults import plant_parameters
+from .propulsors import ShaftPropellers, shaft_parameters
+from .resistance import NU_SEA_15C, HoltropHull, holtrop_mennen_1982
 from .ship import Ship
 
 KNOT = 1852.0 / 3600.0

@@ -13,25 +13,27 @@ import numpy as np
 import pytest
 
 from shipident.models.inland import (
-    NU_FRESH_15C,
     RUDDER_PARAMS,
     CoefficientRudder,
     CrossFlowHull,
-    HoltropHull,
     added_inertia_yaw,
     added_mass_surge,
     aspect_ratio_lift_slope,
     cross_flow_hull_parameters,
-    holtrop_mennen_1982,
-    ittc57_cf,
     momentum_thickness_added_masses,
     rudder_coefficients,
     rudder_parameters,
     slipstream_area_fraction,
-    ufc_deep_water_lateral_drag,
 )
 from shipident.models.mmg import smoothing_widths
 from shipident.models.parameters import Parameter, ParameterSet
+from shipident.models.resistance import (
+    NU_FRESH_15C,
+    HoltropHull,
+    holtrop_mennen_1982,
+    ittc57_cf,
+    ufc_deep_water_lateral_drag,
+)
 from shipident.models.ship import Component, Ship
 from shipident.trials import load_trialset
 

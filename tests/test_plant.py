@@ -30,11 +30,11 @@ from shipident.models.plant import (
     N_EPS,
     Plant,
     dead_zone,
-    plant_parameters,
     smooth_max,
     smooth_min,
     smooth_table,
 )
+from shipident.models.plant_defaults import plant_parameters
 from shipident.models.ship import Component, Ship
 
 P_RATED, N_RATED, D_P = 17e6, 127.0 / 60.0, 5.2  # a Ship-1-sized plant (roro1.yaml, assumed)

@@ -1,4 +1,4 @@
-"""Propulsors (models/propulsors.py): Wageningen B-series with its Reynolds correction and
+"""Propulsors (models/openwater.py, fourquadrant.py, cpp.py, propulsors.py): Wageningen B-series with its Reynolds correction and
 validity ranges, four-quadrant Fourier series, the seed 001 correction to a known propeller,
 controllable pitch, the ducted Ka4-70/19A, a tabulated propulsor, and the shaft-propeller and
 bow-thruster components in a built Ship (finite everywhere, signs, exact derivatives)."""
@@ -13,8 +13,36 @@ import yaml
 
 from shipident.errors import UserError
 from shipident.models import Parameter, Ship
-from shipident.models import propulsors as P
+from shipident.models.cpp import (
+    BladeAngleCPP,
+    BladeElementCPP,
+    PitchSettings,
+    flat_plate_blend,
+    momentum_thrust,
+)
+from shipident.models.fourquadrant import (
+    FOURQ_B4_70,
+    FOURQ_MARPOWSIM,
+    Corrected4Q,
+    Rotated,
+    design_characteristic,
+    first_quadrant,
+    thrust_torque,
+)
 from shipident.models.mmg import MmgHull, MmgPropeller, MmgRudder, smoothing_widths
+from shipident.models.openwater import (
+    BSeries,
+    Ka470Nozzle19A,
+    bseries_reynolds_correction,
+    pump_propeller_scenario,
+)
+from shipident.models.propmath import K07
+from shipident.models.propulsors import (
+    BowThruster,
+    ShaftPropellers,
+    bow_thruster_parameters,
+    shaft_parameters,
+)
 from shipident.models.ship import Component
 
 REF = yaml.safe_load((Path(__file__).parent / "data" / "propulsors" /
@@ -23,7 +51,7 @@ REF = yaml.safe_load((Path(__file__).parent / "data" / "propulsors" /
 
 @pytest.fixture(scope="module")
 def b470():
-    return P.BSeries(4, 0.70, 1.0)
+    return BSeries(4, 0.70, 1.0)
 
 
 class KnownPolynomial:
@@ -54,13 +82,13 @@ def curve(char, beta, pitch=None):
                                        ((4, 0.7, 1.5), "1.5")])
 def test_bseries_outside_validity_range_names_the_value(args, bad):
     with pytest.raises(UserError) as err:
-        P.BSeries(*args)
+        BSeries(*args)
     assert bad in str(err.value) and "B-series" in str(err.value)
 
 
 def test_bseries_reynolds_number_below_the_base_is_rejected():
     with pytest.raises(UserError, match="Reynolds number Rn = 1000000.0"):
-        P.BSeries(4, 0.7, 1.0, Rn=1e6)
+        BSeries(4, 0.7, 1.0, Rn=1e6)
 
 
 def test_reynolds_correction_convention_vanishes_at_the_base_reynolds_number():
@@ -69,15 +97,15 @@ def test_reynolds_correction_convention_vanishes_at_the_base_reynolds_number():
     K_T (0.1 %), the residual of the paper's own fit. The other reading, log10(Rn/1e6) - 0.301
     (equivalent to passing Rn / 1e6), changes K_Q by +0.014 at the base: impossible."""
     for J in np.linspace(0.0, 1.0, 11):
-        dKT, dKQ = P.bseries_reynolds_correction(J, 1.0, 0.70, 4, 2e6)
+        dKT, dKQ = bseries_reynolds_correction(J, 1.0, 0.70, 4, 2e6)
         assert abs(dKQ) < 5e-5 and abs(dKT) < 5e-4
-        assert P.bseries_reynolds_correction(J, 1.0, 0.70, 4, 2e6 / 1e6)[1] > 0.01
+        assert bseries_reynolds_correction(J, 1.0, 0.70, 4, 2e6 / 1e6)[1] > 0.01
 
 
 def test_reynolds_correction_at_full_scale_lowers_torque_raises_thrust(b470):
     """A full-scale Reynolds number (1e8) means less friction: K_Q lower, K_T a little higher,
     each by a few percent at most (less than 10 % is what a friction correction can do)."""
-    full = P.BSeries(4, 0.70, 1.0, Rn=1e8)
+    full = BSeries(4, 0.70, 1.0, Rn=1e8)
     for J in np.linspace(0.0, 0.8, 9):
         dKT, dKQ = full.K_T(J) - b470.K_T(J), full.K_Q(J) - b470.K_Q(J)
         assert dKQ < 0 and abs(dKQ) < 0.10 * b470.K_Q(J)
@@ -114,10 +142,10 @@ def test_four_quadrant_scaling_settled_by_continuity_with_first_quadrant(b470):
     """Set (b) columns scaled /100 (thrust) and /(-1000) (torque): at beta = 0 they give the
     polynomial's bollard values within 2 % and 3 % (a different fit of the same tests); the
     leading harmonics agree with the independent MarPowSim set within 2 %."""
-    kt0, kq0 = P.first_quadrant(P.FOURQ_B4_70, 0.0)
+    kt0, kq0 = first_quadrant(FOURQ_B4_70, 0.0)
     assert float(kt0) == pytest.approx(b470.K_T(0.0), rel=0.02)
     assert float(kq0) == pytest.approx(b470.K_Q(0.0), rel=0.03)
-    a, b = P.FOURQ_MARPOWSIM, P.FOURQ_B4_70
+    a, b = FOURQ_MARPOWSIM, FOURQ_B4_70
     for x, y in ((a.A_T[1], b.A_T[1]), (a.B_T[1], b.B_T[1]), (a.A_Q[1], b.A_Q[1]),
                  (a.B_Q[1], b.B_Q[1])):
         assert y == pytest.approx(x, rel=0.02)
@@ -127,8 +155,8 @@ def test_four_quadrant_series_continuous_with_first_quadrant_polynomial(b470):
     """K_T(J), K_Q(J) from the four-quadrant series against the polynomial over J 0-0.8;
     tolerances as for the published reference (Fourier ripple and fairing differences)."""
     J = np.linspace(0.0, 0.8, 33)
-    for series in (P.FOURQ_B4_70, P.FOURQ_MARPOWSIM):
-        kt, kq = P.first_quadrant(series, J)
+    for series in (FOURQ_B4_70, FOURQ_MARPOWSIM):
+        kt, kq = first_quadrant(series, J)
         assert np.max(np.abs(kt - b470.K_T(J))) < 0.015
         assert np.max(np.abs(kq - b470.K_Q(J))) < 0.004
 
@@ -136,8 +164,8 @@ def test_four_quadrant_series_continuous_with_first_quadrant_polynomial(b470):
 @pytest.fixture(scope="module")
 def tq_function():
     V, n = ca.SX.sym("V_A"), ca.SX.sym("n")
-    char = P.design_characteristic(P.BSeries(4, 0.65, 1.0))
-    T, Q = P.thrust_torque(char, V, n, 5.0, 1025.0, 0.04)
+    char = design_characteristic(BSeries(4, 0.65, 1.0))
+    T, Q = thrust_torque(char, V, n, 5.0, 1025.0, 0.04)
     x = ca.vertcat(V, n)
     return ca.Function("tq", [x], [ca.vertcat(T, Q), ca.jacobian(ca.vertcat(T, Q), x)])
 
@@ -168,13 +196,13 @@ def test_four_quadrant_thrust_signs(tq_function):
 def test_direction_cosine_floor_changes_nothing_away_from_rest():
     """The floor eps^2 exp(-r^2/eps^2) vanishes away from rest: at a service point (V_A 6 m/s,
     2 rps, D 5 m) the thrust equals the unfloored series to 1e-12 relative (roundoff)."""
-    char = P.FOURQ_B4_70
-    T0, _ = P.thrust_torque(char, 6.0, 2.0, 5.0, 1025.0, 0.0)
-    T1, _ = P.thrust_torque(char, 6.0, 2.0, 5.0, 1025.0, 0.04)
+    char = FOURQ_B4_70
+    T0, _ = thrust_torque(char, 6.0, 2.0, 5.0, 1025.0, 0.0)
+    T1, _ = thrust_torque(char, 6.0, 2.0, 5.0, 1025.0, 0.04)
     assert T1 == pytest.approx(T0, rel=1e-12)
-    beta = math.atan2(6.0, P.K07 * 2.0 * 5.0)
+    beta = math.atan2(6.0, K07 * 2.0 * 5.0)
     ct = curve(char, beta)[0]
-    assert T0 == pytest.approx(ct * 0.5 * 1025 * (36 + (P.K07 * 10) ** 2) * math.pi * 25 / 4,
+    assert T0 == pytest.approx(ct * 0.5 * 1025 * (36 + (K07 * 10) ** 2) * math.pi * 25 / 4,
                                rel=1e-12)
 
 
@@ -187,19 +215,19 @@ def kvlcc2_known():
 
 def test_corrected_curve_matches_known_propeller_in_first_quadrant(kvlcc2_known):
     """Tolerance 1e-4 of K_T (0.03 % of the bollard value): fit residual plus window."""
-    corr = P.Corrected4Q(P.FOURQ_B4_70, kvlcc2_known, thrust_only=True)
+    corr = Corrected4Q(FOURQ_B4_70, kvlcc2_known, thrust_only=True)
     J = np.linspace(0.0, kvlcc2_known.J_max, 101)
-    kt, kq = P.first_quadrant(corr, J)
+    kt, kq = first_quadrant(corr, J)
     assert np.max(np.abs(kt - kvlcc2_known.K_T(J))) < 1e-4
     # thrust only: the torque stays that of the base
-    assert np.allclose(kq, P.first_quadrant(P.FOURQ_B4_70, J)[1])
+    assert np.allclose(kq, first_quadrant(FOURQ_B4_70, J)[1])
 
 
 def test_corrected_bseries_matches_polynomial_and_leaves_other_quadrants():
-    known = P.BSeries(5, 0.75, 0.8)
-    corr = P.design_characteristic(known)
+    known = BSeries(5, 0.75, 0.8)
+    corr = design_characteristic(known)
     J = np.linspace(0.0, known.J_max, 101)
-    kt, kq = P.first_quadrant(corr, J)
+    kt, kq = first_quadrant(corr, J)
     assert np.max(np.abs(kt - known.K_T(J))) < 1e-4
     assert np.max(np.abs(kq - known.K_Q(J))) < 2e-5
     # second and third quadrants (and deep into the fourth): the base, untouched (1e-6)
@@ -209,8 +237,8 @@ def test_corrected_bseries_matches_polynomial_and_leaves_other_quadrants():
         assert np.max(np.abs(a - b)) < 1e-6
 
 
-@pytest.mark.parametrize("make", [lambda k: P.Corrected4Q(P.FOURQ_B4_70, k, thrust_only=True),
-                                  lambda k: P.design_characteristic(P.Ka470Nozzle19A(1.175))])
+@pytest.mark.parametrize("make", [lambda k: Corrected4Q(FOURQ_B4_70, k, thrust_only=True),
+                                  lambda k: design_characteristic(Ka470Nozzle19A(1.175))])
 def test_corrected_curve_continuous_across_quadrant_boundaries(make, kvlcc2_known):
     """No jump anywhere on -pi..pi, in particular at beta = 0, beta_max, pi/2 and pi: on a
     grid of 1e-4 rad no step changes C_T* or C_Q* by more than 1e-3 (slopes stay below 10,
@@ -225,7 +253,7 @@ def test_corrected_curve_continuous_across_quadrant_boundaries(make, kvlcc2_know
 # -- 4. controllable pitch ---------------------------------------------------------------
 @pytest.fixture(scope="module")
 def cpp():
-    return P.BladeAngleCPP(P.design_characteristic(P.BSeries(4, 0.65, 1.0)), 1.0)
+    return BladeAngleCPP(design_characteristic(BSeries(4, 0.65, 1.0)), 1.0)
 
 
 def test_cpp_at_design_pitch_is_the_design_curve(cpp):
@@ -237,18 +265,18 @@ def test_cpp_at_design_pitch_is_the_design_curve(cpp):
 def test_cpp_thrust_falls_monotonically_with_pitch(cpp):
     pitches = np.linspace(1.0, -1.0, 41)
     for J in (0.0, 0.3, 0.6, 0.9):
-        kt = [float(P.first_quadrant(cpp, J, pitch=p)[0]) for p in pitches]
+        kt = [float(first_quadrant(cpp, J, pitch=p)[0]) for p in pitches]
         assert np.all(np.diff(kt) < 0), J
 
 
 def test_cpp_zero_pitch_small_thrust_negative_pitch_astern(cpp):
     """Zero pitch at J = 0: |K_T| below 10 % of the design bollard K_T (the design blade's
     camber still lifts a little; about 5 % here). Negative pitch: astern thrust."""
-    kt_design = float(P.first_quadrant(cpp, 0.0, pitch=1.0)[0])
-    assert abs(float(P.first_quadrant(cpp, 0.0, pitch=0.0)[0])) < 0.10 * kt_design
+    kt_design = float(first_quadrant(cpp, 0.0, pitch=1.0)[0])
+    assert abs(float(first_quadrant(cpp, 0.0, pitch=0.0)[0])) < 0.10 * kt_design
     for p in (-0.25, -0.5, -0.8):
         for J in (0.0, 0.3, 0.6):
-            assert float(P.first_quadrant(cpp, J, pitch=p)[0]) < 0
+            assert float(first_quadrant(cpp, J, pitch=p)[0]) < 0
 
 
 def test_cpp_pitch_settings_interpolation(cpp):
@@ -256,15 +284,15 @@ def test_cpp_pitch_settings_interpolation(cpp):
     settings; between them within 0.03 of K_T of the blade-angle model they were made from
     (interpolation error of a degree-4 polynomial in pitch over -1..1; 2 % of the largest |K_T|,
     1.8 at p = -0.75, J = 1)."""
-    settings = {p: P.Rotated(cpp.design, cpp.dphi(p)) for p in (-1.0, -0.5, 0.0, 0.5, 1.0)}
-    interp = P.PitchSettings(settings)
+    settings = {p: Rotated(cpp.design, cpp.dphi(p)) for p in (-1.0, -0.5, 0.0, 0.5, 1.0)}
+    interp = PitchSettings(settings)
     J = np.linspace(0.0, 1.0, 11)
     for p in settings:
-        assert np.allclose(P.first_quadrant(interp, J, pitch=p)[0],
-                           P.first_quadrant(cpp, J, pitch=p)[0], atol=1e-12)
+        assert np.allclose(first_quadrant(interp, J, pitch=p)[0],
+                           first_quadrant(cpp, J, pitch=p)[0], atol=1e-12)
     for p in (-0.75, -0.25, 0.25, 0.75):
-        a = P.first_quadrant(interp, J, pitch=p)[0]
-        b = P.first_quadrant(cpp, J, pitch=p)[0]
+        a = first_quadrant(interp, J, pitch=p)[0]
+        b = first_quadrant(cpp, J, pitch=p)[0]
         assert np.max(np.abs(a - b)) < 0.03
 
 
@@ -273,7 +301,7 @@ def test_momentum_thrust_covers_every_state_continuously():
     """Momentum theory in the propeller state, Glauert's empirical curve (Buhl's form) in the
     turbulent-wake state, the assumed join to hover beyond a = 1: continuous (also through
     V_A = 0 and at a = 0.4 and 1), increasing in w, odd in (w, V_A)."""
-    mt = P.momentum_thrust
+    mt = momentum_thrust
     # propeller state and hover: 2 (V + w) w
     assert mt(0.3, 1.0) == pytest.approx(2 * 1.3 * 0.3)
     assert mt(0.5, 0.0) == pytest.approx(0.5)
@@ -299,18 +327,18 @@ def test_momentum_thrust_covers_every_state_continuously():
 def test_flat_plate_blend_limits():
     args = dict(alpha0=math.radians(-2), lift_slope=2.5, C_D0=0.006, k_D=1.7, C_Dmax=1.13,
                 stall=math.radians(35), width=math.radians(6))
-    C_L, C_D = P.flat_plate_blend(np.radians([-2.0, 3.0]), **args)
+    C_L, C_D = flat_plate_blend(np.radians([-2.0, 3.0]), **args)
     # (the flat-plate share is 1e-5 there: the blend's tanh tail)
     assert C_L[0] == pytest.approx(0.0, abs=1e-6) and C_D[0] == pytest.approx(0.006, abs=1e-6)
     assert C_L[1] == pytest.approx(2.5 * math.radians(5), rel=1e-4)
     # broadside and reversed flow: the flat plate
-    C_L, C_D = P.flat_plate_blend(np.radians([90.0, -90.0, 180.0]), **args)
+    C_L, C_D = flat_plate_blend(np.radians([90.0, -90.0, 180.0]), **args)
     assert np.allclose(C_L, 0.0, atol=1e-6) and np.allclose(C_D, [1.136, 1.136, 0.006])
 
 
 @pytest.fixture(scope="module")
 def bem_cpp():
-    return P.BladeElementCPP(4, 0.65, 1.0)
+    return BladeElementCPP(4, 0.65, 1.0)
 
 
 def test_blade_element_cpp_calibration_and_design_curve(bem_cpp):
@@ -323,7 +351,7 @@ def test_blade_element_cpp_calibration_and_design_curve(bem_cpp):
     assert 0.002 < cal["C_D0"] < 0.015
     known = bem_cpp.known
     J = np.linspace(0.0, known.J_max, 61)
-    kt, kq = P.first_quadrant(bem_cpp, J, pitch=1.0)
+    kt, kq = first_quadrant(bem_cpp, J, pitch=1.0)
     assert np.max(np.abs(kt - known.K_T(J))) < 2e-4
     assert np.max(np.abs(kq - known.K_Q(J))) < 5e-5
     assert 1.1 < bem_cpp.aspect_ratio < 1.5 and bem_cpp.C_Dmax == pytest.approx(
@@ -352,24 +380,24 @@ def test_blade_element_cpp_off_design_physics(bem_cpp, cpp):
     angle model, whose induced velocities are not recomputed, brakes with about 3; at full astern
     pitch (-0.7) it absorbs at most 1.5 times the design torque at that J (the blade-angle
     model: 3.5 times)."""
-    kt_d, kq_d = P.first_quadrant(bem_cpp, 0.0, pitch=1.0)
+    kt_d, kq_d = first_quadrant(bem_cpp, 0.0, pitch=1.0)
     pitches = np.linspace(1.0, -1.0, 41)
     for J in (0.0, 0.3, 0.6, 0.9):
-        kt = [float(P.first_quadrant(bem_cpp, J, pitch=p)[0]) for p in pitches]
+        kt = [float(first_quadrant(bem_cpp, J, pitch=p)[0]) for p in pitches]
         assert np.all(np.diff(kt) < 0), J
-    kt0, kq0 = P.first_quadrant(bem_cpp, 0.0, pitch=0.0)
+    kt0, kq0 = first_quadrant(bem_cpp, 0.0, pitch=0.0)
     assert abs(kt0) < 0.08 * kt_d and 0.05 * kq_d < kq0 < 0.12 * kq_d
     J = 0.6
-    kq = np.array([float(P.first_quadrant(bem_cpp, J, pitch=p)[1]) for p in pitches])
+    kq = np.array([float(first_quadrant(bem_cpp, J, pitch=p)[1]) for p in pitches])
     wind = pitches[kq < 0]
     assert wind.size and 0.0 < wind.min() and wind.max() < 0.6
     for char, lo, hi in ((bem_cpp, 0.7, 2.0), (cpp, 2.5, 4.0)):
-        kt = float(P.first_quadrant(char, J, pitch=0.0)[0])
+        kt = float(first_quadrant(char, J, pitch=0.0)[0])
         C_Th = -kt / (math.pi / 8 * J**2)  # braking thrust over (rho/2) V_A^2 pi D^2 / 4
         assert lo < C_Th < hi, char.name
-    kq_design = float(P.first_quadrant(bem_cpp, J, pitch=1.0)[1])
-    assert float(P.first_quadrant(bem_cpp, J, pitch=-0.7)[1]) < 1.5 * kq_design
-    assert float(P.first_quadrant(cpp, J, pitch=-0.7)[1]) > 3.0 * kq_design
+    kq_design = float(first_quadrant(bem_cpp, J, pitch=1.0)[1])
+    assert float(first_quadrant(bem_cpp, J, pitch=-0.7)[1]) < 1.5 * kq_design
+    assert float(first_quadrant(cpp, J, pitch=-0.7)[1]) > 3.0 * kq_design
 
 
 def test_blade_element_cpp_on_sx_is_finite_with_derivatives(bem_cpp):
@@ -389,12 +417,12 @@ def test_oblique_inflow_loads_the_exposed_shaft():
     port shaft is exposed to the cross flow (gamma_P_windward) and the starboard one sits in
     the hull's lee (gamma_P_leeward); the exposed one absorbs more torque and gives more
     thrust. Equal fractions: equal shafts; no drift: no change; the mirror drift swaps them."""
-    char = P.BladeElementCPP(4, 0.65, 1.0)
+    char = BladeElementCPP(4, 0.65, 1.0)
     obl = {"x_P_oblique": -0.5, "gamma_P_windward": 1.0, "gamma_P_leeward": 0.35,
            "source": "test value"}
-    params = P.shaft_parameters(D_P=3.0, y_P=[-5.0, 5.0], w_P0=0.3, t_P=0.2, cpp=True,
+    params = shaft_parameters(D_P=3.0, y_P=[-5.0, 5.0], w_P0=0.3, t_P=0.2, cpp=True,
                                 dphi_gain=False, oblique=obl, source="test value")
-    ship = _ship(P.ShaftPropellers(char, n_shafts=2, cpp=True, oblique_inflow=True), params)
+    ship = _ship(ShaftPropellers(char, n_shafts=2, cpp=True, oblique_inflow=True), params)
     assert "cpp_dphi_gain" not in ship.params
     u = ship.controls(0.0, 3.0)
     a = ship.aux_values(_state(ship, 4.0, -1.5, 0.0), u)  # stern moving to port
@@ -404,7 +432,7 @@ def test_oblique_inflow_loads_the_exposed_shaft():
     b = ship.aux_values(_state(ship, 4.0, 1.5, 0.0), u)
     assert b["torque_2"] == pytest.approx(a["torque_1"], rel=1e-12)
     straight = ship.aux_values(_state(ship, 4.0), u)
-    plain = _ship(P.ShaftPropellers(char, n_shafts=2, cpp=True), params)
+    plain = _ship(ShaftPropellers(char, n_shafts=2, cpp=True), params)
     assert straight["torque_1"] == pytest.approx(
         plain.aux_values(_state(plain, 4.0), plain.controls(0.0, 3.0))["torque_1"], rel=1e-12)
     # the yaw rate adds x_P L r to the cross flow at the propellers
@@ -420,7 +448,7 @@ def test_ka470_nozzle_physics():
     the accelerating nozzle's own thrust is positive at heavy loading and negative at light
     loading (Oosterveld 1970); the ducted propeller beats the open B4-70 of the same pitch in
     bollard thrust and in efficiency at heavy loading (J = 0.3), and peaks below 0.7."""
-    ka, b = P.Ka470Nozzle19A(1.175), P.BSeries(4, 0.70, 1.175)
+    ka, b = Ka470Nozzle19A(1.175), BSeries(4, 0.70, 1.175)
     assert ka.K_T_nozzle(0.0) > 0 and ka.K_T_nozzle(0.95 * ka.J_max) < 0
     assert ka.K_T(0.0) > b.K_T(0.0)
 
@@ -436,18 +464,18 @@ def test_ka470_nozzle_physics():
                                      ({"P_D": 1.175, "Z": 5}, "5 bladed")])
 def test_ka470_validity(kw, bad):
     with pytest.raises(UserError) as err:
-        P.Ka470Nozzle19A(**kw)
+        Ka470Nozzle19A(**kw)
     assert bad in str(err.value)
 
 
 @pytest.fixture(scope="module")
 def pump():
     # HERSO 1: D 1.55 m, 393 rpm (seed 002 Table 1); wake 0.25 assumed for the test
-    return P.pump_propeller_scenario(P.Ka470Nozzle19A(1.175), D=1.55, n=393 / 60, w=0.25)
+    return pump_propeller_scenario(Ka470Nozzle19A(1.175), D=1.55, n=393 / 60, w=0.25)
 
 
 def test_pump_scenario_equal_in_design_range_more_thrust_slow_less_fast(pump):
-    orig = P.Ka470Nozzle19A(1.175)
+    orig = Ka470Nozzle19A(1.175)
     lo, hi = pump.J_design
     rows = pump.J[(pump.J >= lo) & (pump.J <= hi)]
     assert rows.size >= 2
@@ -464,9 +492,9 @@ def test_tabulated_propulsor_in_four_quadrants(pump):
     """The table enters the SX model through the correction: it matches the table's spline in
     the first quadrant within 4e-3 of K_T (about 1 % where the scenario's assumed loss sets in
     over 0.08 of J: the degree-16 smooth fit rounds that corner; elsewhere far closer)."""
-    char = P.design_characteristic(pump)
+    char = design_characteristic(pump)
     J = np.linspace(0.0, pump.J_max, 81)
-    kt, kq = P.first_quadrant(char, J)
+    kt, kq = first_quadrant(char, J)
     assert np.max(np.abs(kt - pump.K_T(J))) < 4e-3
     assert np.max(np.abs(kq - pump.K_Q(J))) < 1e-4
     assert np.allclose(pump.K_T(pump.J), pump.K_T_table)
@@ -504,8 +532,8 @@ def _ship(prop, params, bow=False, L=100.0, D=3.0):
              ("tau_R", 1.0), ("R_u", 2.0e4), ("Y_vv", 2.0e5), ("N_rr", 1.0e9))]
     comps = [Resistance(), prop]
     if bow:
-        base += P.bow_thruster_parameters(T_max=1.0e5, x_BT=40.0, source=src)
-        comps.append(P.BowThruster())
+        base += bow_thruster_parameters(T_max=1.0e5, x_BT=40.0, source=src)
+        comps.append(BowThruster())
     const = {"L": L, "d": 5.0, "rho": 1025.0, "mass": 1.0e7, **smoothing_widths(L, D)}
     return Ship.build(name="test", case=None, title="test", particulars={},
                       params=base + params, components=comps, const=const, U_service=7.0,
@@ -514,20 +542,20 @@ def _ship(prop, params, bow=False, L=100.0, D=3.0):
 
 @pytest.fixture(scope="module")
 def design():
-    return P.design_characteristic(P.BSeries(4, 0.65, 1.0))
+    return design_characteristic(BSeries(4, 0.65, 1.0))
 
 
 @pytest.fixture(scope="module")
 def single(design):
-    params = P.shaft_parameters(D_P=3.0, y_P=[0.0], w_P0=0.3, t_P=0.2, source="test value")
-    return _ship(P.ShaftPropellers(design), params)
+    params = shaft_parameters(D_P=3.0, y_P=[0.0], w_P0=0.3, t_P=0.2, source="test value")
+    return _ship(ShaftPropellers(design), params)
 
 
 @pytest.fixture(scope="module")
 def twin_cpp(cpp):
-    params = P.shaft_parameters(D_P=3.0, y_P=[-5.0, 5.0], w_P0=0.3, t_P=0.2, cpp=True,
+    params = shaft_parameters(D_P=3.0, y_P=[-5.0, 5.0], w_P0=0.3, t_P=0.2, cpp=True,
                                 pitch_servo=True, source="test value")
-    return _ship(P.ShaftPropellers(cpp, n_shafts=2, cpp=True, pitch_servo=True), params,
+    return _ship(ShaftPropellers(cpp, n_shafts=2, cpp=True, pitch_servo=True), params,
                  bow=True)
 
 
@@ -548,7 +576,7 @@ def test_single_screw_self_propulsion_and_published_outputs(single, design):
     a = single.aux_values(_state(single, 7.0), single.controls(0.0, n))
     J = a["u_P"] / (n * 3.0)
     assert a["u_P"] == pytest.approx(7.0 * 0.7, rel=1e-6)
-    assert a["K_T"] == pytest.approx(float(P.first_quadrant(design, J)[0]), rel=1e-4)
+    assert a["K_T"] == pytest.approx(float(first_quadrant(design, J)[0]), rel=1e-4)
     assert a["torque_1"] > 0 and a["thrust"] == a["thrust_1"] == a["thrust_total"]
     assert a["X_P"] == pytest.approx(0.8 * a["thrust"], rel=1e-9)
     resistance = 2.0e4 * 7.0 * math.sqrt(49.0 + single.const["U_eps"] ** 2)
@@ -659,13 +687,13 @@ def test_corrected_four_quadrant_reproduces_the_mmg_propeller_ship(kvlcc2_known)
 
     params = list(_kvlcc2_parameters("trialdata/kvlcc2_l7.yaml", particular, mmg.L,
                                      mmg.U_service))
-    extra = [q for q in P.shaft_parameters(D_P=mmg.params["D_P"].value, y_P=[0.0], w_P0=0.4,
+    extra = [q for q in shaft_parameters(D_P=mmg.params["D_P"].value, y_P=[0.0], w_P0=0.4,
                                            t_P=0.22, source="test")
              if q.name not in {p.name for p in params}]
-    char = P.Corrected4Q(P.FOURQ_B4_70, kvlcc2_known, thrust_only=True)
+    char = Corrected4Q(FOURQ_B4_70, kvlcc2_known, thrust_only=True)
     ship = Ship.build(name="kvlcc2_4q", case=None, title="", particulars={},
                       params=params + extra,
-                      components=[MmgHull(), P.ShaftPropellers(char, mmg_wake=True), MmgRudder()],
+                      components=[MmgHull(), ShaftPropellers(char, mmg_wake=True), MmgRudder()],
                       const=mmg.const, U_service=mmg.U_service, delta_max=mmg.delta_max,
                       rudder_rate_default=mmg.rudder_rate_default, has_astern=True)
     assert isinstance(mmg.components[1], MmgPropeller)
@@ -682,8 +710,8 @@ def test_corrected_four_quadrant_reproduces_the_mmg_propeller_ship(kvlcc2_known)
 
 def test_shaft_component_rejects_mismatched_pitch_model(cpp, design):
     with pytest.raises(ValueError, match="pitch-dependent"):
-        P.ShaftPropellers(design, cpp=True)
+        ShaftPropellers(design, cpp=True)
     with pytest.raises(ValueError, match="needs cpp=True"):
-        P.ShaftPropellers(cpp)
+        ShaftPropellers(cpp)
     with pytest.raises(ValueError, match="pitch_servo"):
-        P.ShaftPropellers(design, pitch_servo=True)
+        ShaftPropellers(design, pitch_servo=True)
