@@ -1,5 +1,5 @@
 """`shipident compare`: every trial of a set simulated with the model, beside each reported
-quantity (CONTRACT.md: the `trials show` records with `model`, `model_std`, `difference`)."""
+quantity (docs/cli.md: the `trials show` records with `model`, `model_std`, `difference`)."""
 
 import numpy as np
 

@@ -1,5 +1,5 @@
 """Operating conditions shared by `simulate`, `synth`, `compare`, `predict` and trial files
-(../shared/CONTRACT.md, "Operating conditions").
+(docs/cli.md, "Operating conditions").
 
 Values are accepted as the command line spells them (`"1940/600"`, `"1.5@60"`, `"1/15@90"`,
 `"on"`) or as YAML numbers and lists. Internally everything is SI: m/s, rev/s, m, rad for

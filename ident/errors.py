@@ -1,6 +1,6 @@
 """The project's own error types and the CLI exit code each one maps to.
 
-Contract (../shared/CONTRACT.md, "Exit codes"): 1 user error, 2 a manoeuvre that cannot
+Contract (docs/cli.md, "Exit codes"): 1 user error, 2 a manoeuvre that cannot
 complete or a solve that did not converge, 3 a fit that converged but failed verification.
 """
 

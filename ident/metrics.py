@@ -1,5 +1,5 @@
 """Manoeuvre metrics computed from a simulated trajectory, named and unit-ed as the metric
-registry (`shipident.registry`, ../shared/CONTRACT.md) says.
+registry (`shipident.registry`, docs/cli.md) says.
 
 Definitions follow IMO MSC/Circ.1053 (turning circle, zig-zag, stopping) and ITTC 7.5-04-02-01
 (speed loss, drift angle). Pure numpy/pandas, no model code: the simulator produces the

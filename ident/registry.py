@@ -1,4 +1,4 @@
-"""The metric registry of ../shared/CONTRACT.md: one name per measured or simulated quantity,
+"""The metric registry of docs/cli.md: one name per measured or simulated quantity,
 whose suffix is its unit. Definitions follow IMO MSC/Circ.1053 (turning, zig-zag, stopping) and
 the ITTC recommended procedure 7.5-04-02-01 (speed loss, drift angle)."""
 

@@ -1,6 +1,6 @@
-"""The built-in ship `catamaran`: the twin-waterjet catamaran of seed 000 (Mou, Zou & Zhang;
-/work/shared/seeds/000_8c7952319df6bebf.txt), particulars from trialdata/catamaran.yaml (all
-assumed there except the engine rpm, the number of jets and the 30 deg deflection).
+"""The built-in ship `catamaran`: the twin-waterjet catamaran of seed 000 (Mou, Zou & Zhang),
+particulars from trialdata/catamaran.yaml (all assumed there except the engine rpm, the number
+of jets and the 30 deg deflection).
 
 What the seed says about its model (Sec. 6): an MMG-type 3-DOF model, the waterjets replaced
 by rotatable propellers, hydrodynamic derivatives estimated after Kijima et al. (1990, its
@@ -26,12 +26,12 @@ is assembled from the project's components, each with its own source:
   the Froude number (`shipident.models.empirical.speed_dependent`, nominal coefficients 0, reference Fn
   at the assumed 22 kn), the seed's "amended as functions of speed", for a fit to adjust; in
   the exponential form (SPEED_FORM), so that a fit cannot reverse a derivative's sign.
-  The hull is wrapped in `shipident.models.environment.ShallowWaterHull` (demihull B and Cb) so that
+  The hull is wrapped in `shipident.models.shallow_water.ShallowWaterHull` (demihull B and Cb) so that
   `--depth` works; `depth_validity` flags depths and speeds outside the corrections' range.
 * propulsion: `CatamaranWaterjets` = `shipident.models.waterjet.Waterjets(2, helm=True)` (momentum-flux
   jets with reversing buckets, `catamaran_waterjet_parameters`), whose steady initial state
   follows the ordered rpm (see the class).
-* environment: `IsherwoodWind` and `WaveDrift` (shipident.models.environment) on the overall beam; the
+* environment: `IsherwoodWind` and `WaveDrift` (shipident.models.wind, .waves) on the overall beam; the
   uniform current is handled by shipident.models.ship.flow.
 * added masses: Soding's m_x for two demihulls; m_y, J_z pooled from Clarke et al. (1983) for
   two demihulls (J_z with the demihulls' surge added mass at their lateral offsets,
@@ -597,7 +597,7 @@ def catamaran_parameters(particular, where=TRIAL_FILE):
 # -- the ship ---------------------------------------------------------------------------------
 
 def depth_validity(ship, U, depth):
-    """`shipident.models.environment.shallow_water_validity` for this ship: whether a run at U (m/s) in
+    """`shipident.models.shallow_water.shallow_water_validity` for this ship: whether a run at U (m/s) in
     water `depth` (m) deep (<= 0 deep water) is inside the shallow-water corrections' range
     (h/T >= 1.2 and depth Froude number below 0.7). At the assumed 22 kn (Fn_h = 2.5 at
     h/T = 1.5, 1.8 at h/T = 3) the catamaran is supercritical in any depth the corrections

@@ -258,7 +258,7 @@ class BladeElementCPP:
         if key not in _BEM_CACHE:  # about 1 s of numpy: once per propeller and process
             _BEM_CACHE[key] = self._build()
         self.calibration, self._coef, self.fit_residual = _BEM_CACHE[key]
-        self.source = (f"blade-element momentum theory (shipident.models.propulsors.BladeElementCPP) on "
+        self.source = (f"blade-element momentum theory (shipident.models.cpp.BladeElementCPP) on "
                        f"{BSERIES_GEOMETRY_SOURCE}, calibrated to and corrected to "
                        f"{getattr(self.known, 'source', 'the known design curve')}")
         self.design_correction = Corrected4Q(_PitchSlice(self, 1.0), self.known)

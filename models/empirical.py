@@ -15,7 +15,7 @@ taken from public transcriptions that agree with each other, named below):
 * `soding_surge_added_mass`: m_x = m / (pi sqrt(L^3/V) - 14) (Soding 1982, as given in Brix
   (ed.) 1993, Manoeuvring Technical Manual).
 * `momentum_thickness_added_masses`: the momentum-thickness approximation of seed 002
-  (Hargitai, Schweighofer, Simongati; /work/shared/seeds/002_fa17b9f124ba349a.txt): lambda11
+  (Hargitai, Schweighofer, Simongati 2019): lambda11
   and lambda22 as read from the garbled text, lambda66 with an unreadable factor that is a
   coefficient here.
 * `ittc57_cf`, `ittc_resistance`, `wetted_surface_mumford`: ITTC 1957 model-ship correlation
@@ -54,8 +54,8 @@ CLARKE = ("Clarke, Gedling & Hine 1983 (Trans. RINA 125:45-68); paper not availa
           "regression formulas as reproduced by Fossen's MSS (clarke83.m) and other public "
           "codes, which agree; equation numbers unknown")
 SODING = "Soding 1982, m_x = m / (pi sqrt(L^3/V) - 14), as given in Brix (ed.) 1993"
-SEED002 = ("seed 002 (Hargitai et al.), added masses from momentum thickness, "
-           "/work/shared/seeds/002_fa17b9f124ba349a.txt")
+SEED002 = ("seed 002 (Hargitai, Schweighofer, Simongati 2019, HERSO 1), added masses from "
+           "momentum thickness")
 
 #: Kijima's nonlinear terms in the MMG v-form (see kijima_derivatives).
 KIJIMA_LATERAL = ("Y_v", "Y_r", "Y_vv", "Y_rr", "Y_vvr", "Y_vrr",

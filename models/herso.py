@@ -1,6 +1,6 @@
 """The built-in ship `herso1`: the inland motor cargo vessel MV HERSO 1 (Johann Welker type) of
 seed 002 (Hargitai, Schweighofer & Simongáti 2019, Periodica Polytechnica Transp. Eng.
-47(2):111-117, doi:10.3311/PPtr.10609; /work/shared/seeds/002_fa17b9f124ba349a.txt) in its five
+47(2):111-117, doi:10.3311/PPtr.10609) in its five
 retrofit cases, built from existing components:
 
 * hull: `shipident.models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002 cross-flow
@@ -140,7 +140,7 @@ def herso_hull(pt):
 
 def kq_quadratic(char, J_range=KQ_FIT_J, n_points=81):
     """Least-squares quadratic K_Q(J) ~ a0 + a1 J + a2 J^2 of a characteristic's first quadrant
-    (shipident.models.propulsors.first_quadrant) over J_range; returns (a0, a1, a2, max residual)."""
+    (shipident.models.fourquadrant.first_quadrant) over J_range; returns (a0, a1, a2, max residual)."""
     J = np.linspace(*J_range, n_points)
     KQ = first_quadrant(char, J)[1]
     a2, a1, a0 = np.polyfit(J, KQ, 2)

@@ -223,7 +223,7 @@ def cross_flow_hull_parameters(hull, *, rho, nu=None, hull_source="the ship's tr
     return [
         P("c_lat", c_lat, "-", 0.05, 5.0,
           f"UFC 4-159-03 (2005) eqs. (12)-(13), deep water, C_0 = 0.22 sqrt(L^2 A_M/(B V)) "
-          f"with {hull_source} (see shipident.models.inland.ufc_deep_water_lateral_drag)",
+          f"with {hull_source} (see shipident.models.resistance.ufc_deep_water_lateral_drag)",
           "cross-flow drag coefficient c_lat of seed 002 eq. (1), on the lateral area d(x) dx"),
         P("C_lift", 1.0, "-", 0.0, 10.0,
           "slender-body theory (Newman 1977, Marine Hydrodynamics, ch. 7; Jones' low-aspect-"
@@ -455,8 +455,9 @@ def rudder_parameters(kind, *, A_R, aspect_ratio, x_R, n_blades=1, propeller=Tru
                       aspect_source="assumed", x_R_source="assumed", k_slip_source=None,
                       w_R_source="assumed",
                       gamma_R_source="assumed 0.5, within the MMG standard's KVLCC2 flow-"
-                                     "straightening factors 0.395-0.640 (../shared/reference/"
-                                     "kvlcc2_mmg_standard.yaml); see CoefficientRudder"):
+                                     "straightening factors 0.395-0.640 (Yasukawa & "
+                                     "Yoshimura 2015 as coded in public projects); see "
+                                     "CoefficientRudder"):
     """Parameters for CoefficientRudder: a rudder system of `n_blades` blades of type `kind`
     ("conventional" NACA-type, "fishtail" Schilling-type, "jenckel"), total area A_R (m2),
     effective aspect ratio per blade `aspect_ratio` (height^2 / blade area, doubled where the

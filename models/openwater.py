@@ -31,8 +31,8 @@ from .propmath import (
 # ------------------------------------------------------------------------------------------
 _BSERIES_SOURCE = (
     "Oosterveld & van Oossanen 1975 (ISP 22) regression at Rn = 2e6, transcribed from "
-    "cybergalactic/MSS GNC/utils/WageningData.txt (commit e392b9b1), "
-    "../shared/reference/wageningen_B_KT_KQ_MSS.txt; a second public transcription "
+    "cybergalactic/MSS GNC/utils/WageningData.txt (commit e392b9b1); a second public "
+    "transcription "
     "(Wageningen_KTKQ.m) has the same 86 values")
 
 #: (C, s, t, u, v): K_T = sum C J^s (P/D)^t (A_E/A_0)^u Z^v
@@ -88,7 +88,7 @@ def bseries_reynolds_correction(J, P_D, AE_A0, Z, Rn):
     Hydrodynamics, eqs. 47.14-47.15, as transcribed in public code) writes log10(Rn) - 0.301
     too. No published corrected numerical value was retrievable here.
     Transcriptions differ on one term: 0.0000276305 x^2 Z (A_E/A_0) J^2 is used with x^2 (the
-    majority of public codes, ../shared/reference/wageningen_Re_correction.txt).
+    majority of public codes).
     """
     x = math.log10(float(Rn)) - 0.301
     AE = AE_A0

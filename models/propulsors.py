@@ -74,7 +74,7 @@ def shaft_parameters(*, D_P, y_P, w_P0, t_P, source, w_P_astern=0.0, t_P_astern=
     ]
     if cpp and dphi_gain:
         out.append(P("cpp_dphi_gain", 1.0, "-", 0.0, 2.0,
-                     "assumed: 1, pure blade geometry (shipident.models.propulsors.BladeAngleCPP)",
+                     "assumed: 1, pure blade geometry (shipident.models.cpp.BladeAngleCPP)",
                      "effective fraction of the blade-angle change of a CPP"))
     if pitch_servo:
         out += [P("pitch_rate", float(pitch_rate), "1/s", 1e-4, None,

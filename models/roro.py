@@ -3,18 +3,17 @@ CPP on a combinator, crash-stop program fitted) and `roro2` (twin screw, 4-strok
 CPPs at constant revolutions with load control, no crash-stop program on board).
 
 Source of the ships and their trials: S. Krüger, T. Haack (2004), Design of propulsion control
-systems based on the simulation of nautical manoeuvres, PRADS 2004 (seed file
-/work/shared/seeds/001_7b29706de6517052.txt), Tables 2-6; particulars in trialdata/roro1.yaml and
-trialdata/roro2.yaml (most of them assumed there, each saying why). The seed's own simulator is a
-Söding (1984) body-force model whose hull coefficients are not published, so the hull here is an
-ESTIMATE from the particulars, and every number below is a Parameter naming its source or saying
-that it is assumed.
+systems based on the simulation of nautical manoeuvres, PRADS 2004 (seed 001), Tables 2-6;
+particulars in trialdata/roro1.yaml and trialdata/roro2.yaml (most of them assumed there, each
+saying why). The seed's own simulator is a Söding (1984) body-force model whose hull
+coefficients are not published, so the hull here is an ESTIMATE from the particulars, and every
+number below is a Parameter naming its source or saying that it is assumed.
 
 Components, in this order (shipident.models.plant requires the plant before the propellers):
 
 1. `shipident.models.mmg.MmgHull` with
    * R'_0 from the Holtrop & Mennen (1982) resistance at the service speed
-     (`shipident.models.inland.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the trial files
+     (`shipident.models.resistance.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the trial files
      give L, B, T, volume; the form coefficients are assumed there, see `holtrop_hull`), plus
      the wetted area of the rudder(s) as an appendage. MmgHull scales the resistance with U^2
      (R'_0 constant), so the estimate is exact at the service speed only.
@@ -30,7 +29,7 @@ Components, in this order (shipident.models.plant requires the plant before the 
      2012) are taken as the nearest published hull (SEIUN).
 2. `shipident.models.plant.Plant` (seed 001's plant: governor, 2-/4-stroke engine, CPP actuator,
    combinator or constant revolutions, load control, crash-stop program), parameters from
-   `shipident.models.plant.plant_parameters` with the trial files' power, rpm and propeller diameter.
+   `shipident.models.plant_defaults.plant_parameters` with the trial files' power, rpm and propeller diameter.
 3. `shipident.models.propulsors.ShaftPropellers` with a controllable-pitch propeller built as seed 001
    built its own (`BladeElementCPP`): the Wageningen B-series blade of the trial file's Z,
    A_E/A_0, P/D turned about its spindle, its four-quadrant curves at every pitch from blade-
@@ -140,8 +139,9 @@ SEIUN_SRC = ("SEIUN MARU (C_b 0.508, fine single-screw hull), Yoshimura & Masumo
              "as transcribed in nikpau/mmgdynamics calibrated_vessels.py, not checked against "
              "the paper; taken as the nearest published fine hull (assumed transferable)")
 
-#: MMG wake change in manoeuvring (KVLCC2, Yasukawa & Yoshimura 2015 as in the public codes,
-#: ../shared/reference/kvlcc2_mmg_standard.yaml): the only published set here.
+#: MMG wake change in manoeuvring (KVLCC2, Yasukawa & Yoshimura 2015 as coded in public
+#: projects: ShipMMG/shipmmg, ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL): the only
+#: published set here.
 KVLCC2_WAKE = {"C_1": 2.0, "C_2_plus": 1.6, "C_2_minus": 1.1}
 
 #: rudder aspect ratio (span^2 / area) assumed for the lift slope and the span
@@ -422,7 +422,7 @@ def roro_prior(particular):
 def _hull_parameters(f, where):
     P = Parameter
     h, res = f["hull"], f["res"]
-    src_R = (f"Holtrop & Mennen 1982 (shipident.models.inland.holtrop_mennen_1982) at the service speed "
+    src_R = (f"Holtrop & Mennen 1982 (shipident.models.resistance.holtrop_mennen_1982) at the service speed "
              f"{f['U'] / KNOT:g} kn ({where} speed_kn): R_T = {f['R'] / 1e3:.0f} kN (R_F "
              f"{float(res['R_F']) / 1e3:.0f}, 1 + k_1 = {float(res['one_plus_k1']):.3f}, R_W "
              f"{float(res['R_W']) / 1e3:.0f}, R_APP {float(res['R_APP']) / 1e3:.0f}, R_A "
@@ -507,8 +507,9 @@ def _propeller_parameters(f, where, particular):
         # change with drift the single-screw regression does not describe, so it has none
         wake = dict(KVLCC2_WAKE, x_P=-0.5,
                     source=("assumed: KVLCC2 values of the MMG standard method (Yasukawa & "
-                            "Yoshimura 2015 as in the public codes, ../shared/reference/"
-                            "kvlcc2_mmg_standard.yaml), the only published set; x'_P = -0.5 "
+                            "Yoshimura 2015 as coded in public projects: ShipMMG/"
+                            "shipmmg, ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL), "
+                            "the only published set; x'_P = -0.5 "
                             "(propeller at the aft perpendicular)"))
     return shaft_parameters(D_P=f["D"], y_P=y, w_P0=f["w"], t_P=f["t"], source=src, cpp=True,
                             mmg_wake=wake, dphi_gain=False, oblique=oblique)

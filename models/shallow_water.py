@@ -178,7 +178,7 @@ def lackenby_speed_loss(U, T_over_h, *, A_M, T):
     and below A_M/h^2 = 0.05, where the formula does not apply, the first term fades to 0
     instead of going negative (LACKENBY_WIDTH). SX or floats. Not used by ShallowWaterHull
     (whose resistance factor is Furukawa's); meant for resistance models of the Holtrop type
-    such as shipident.models.inland (seed 002 names Lackenby for its shallow-water resistance).
+    such as shipident.models.resistance (seed 002 names Lackenby for its shallow-water resistance).
     """
     a = LACKENBY_WIDTH
     x = A_M / T**2 * T_over_h**2 - 0.05

@@ -13,7 +13,7 @@ The right-hand side `rhs(x, u, p, e) -> xdot` is assembled once, in SX, from
 Everything a component derives (thrust, rudder inflow, ...) can be published as a named output
 of the `aux` Function, so plots and metrics read the same expressions the dynamics use.
 
-Conventions (../shared/CONTRACT.md): x0 along the initial heading, y0 to starboard; u forward
+Conventions (those of the command line, docs/cli.md): x0 along the initial heading, y0 to starboard; u forward
 and v to starboard at midship; r and psi positive to starboard; positive rudder turns the
 ship to starboard.
 """

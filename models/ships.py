@@ -7,11 +7,11 @@ derivatives, interaction factors) are in the builders' modules, each with its so
 
 KVLCC2 parameters: Yasukawa & Yoshimura 2015 (J. Mar. Sci. Technol. 20:37-52) give one set for
 the KVLCC2 model. The paper's tables were not retrievable here, so the values are those that
-the public codes citing it hard-code, as collected in ../shared/reference/kvlcc2_mmg_standard.yaml:
+the public codes citing it hard-code:
   S1 ShipMMG/shipmmg (tests/test_mmg_3dof.py, shipmmg_example.ipynb)
   S2 ShipMMG/ShipMMG.jl (src/data.jl)
   S3 nikpau/mmgdynamics (calibrated_vessels.py)   S4 MarWaltz/TUD_RL (MMG_KVLCC2.py)
-  S5, S6 unattributed public code files (see the reference file).
+  S5, S6 unattributed public code files.
 """
 
 import importlib
@@ -69,7 +69,8 @@ class ShipData:
 
 _ALL = "S1-S6 identical (public codes citing Yasukawa & Yoshimura 2015; paper table not checked)"
 _L7 = "S1, S2, S3 kvlcc2_l7, S5, S6 (citing Yasukawa & Yoshimura 2015; paper table not checked)"
-_REF = "../shared/reference/kvlcc2_mmg_standard.yaml"
+_REF = ("public codes: S1 ShipMMG/shipmmg, S2 ShipMMG.jl, S3 nikpau/mmgdynamics, "
+        "S4 MarWaltz/TUD_RL, S5-S6 unattributed")
 
 CITATIONS = (
     "Yasukawa, H., Yoshimura, Y. (2015) Introduction of MMG standard method for ship maneuvering "

@@ -370,8 +370,8 @@ def test_reported_revolutions_are_per_second(ship, turn30):
 
 def test_yoshimura_surge_terms_near_kvlcc2_tank_values():
     """The surge regressions (shipident.models.catamaran.yoshimura_surge) against the MMG standard's
-    KVLCC2 tank values (Yasukawa & Yoshimura 2015, ../shared/reference/kvlcc2_mmg_standard.yaml:
-    X'_vv -0.040, X'_vr 0.002, X'_rr 0.011; L 320 m, B 58 m, Cb 0.8098, m'_y 0.223): a
+    KVLCC2 tank values (Yasukawa & Yoshimura 2015, as coded in public projects: ShipMMG/shipmmg,
+    ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL; X'_vv -0.040, X'_vr 0.002, X'_rr 0.011; L 320 m, B 58 m, Cb 0.8098, m'_y 0.223): a
     regression's scatter, so within 0.03 each; X'_vr only with its m'_y term (without it,
     -0.20). Two identical hulls give twice one hull's values (the demihull treatment)."""
     from shipident.models.catamaran import yoshimura_surge

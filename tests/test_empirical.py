@@ -3,8 +3,9 @@ captive-model values of one ship, the physical trends they must show, the speed-
 derivative helper, the Kijima hull component and the resistance line.
 
 Reference values: the KVLCC2 MMG standard-method parameter set (Yasukawa & Yoshimura 2015,
-J. Mar. Sci. Technol. 20:37-52, from captive-model tests), as collected in
-../shared/reference/kvlcc2_mmg_standard.yaml; the particulars come from shipident.trialdata/kvlcc2.yaml.
+J. Mar. Sci. Technol. 20:37-52, from captive-model tests), as coded in public projects
+(ShipMMG/shipmmg, ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL; see shipident.models.ships);
+the particulars come from trialdata/kvlcc2.yaml.
 An empirical regression is not expected to reproduce one ship's model tests exactly: each
 tolerance below is the deviation found when the formulas were written, rounded up, so that a
 test fails when a formula or a conversion changes, not when the regression is merely

@@ -1,4 +1,4 @@
-"""Environment components (models/environment.py): wind (Isherwood 1972), mean wave drift,
+"""Environment components (models/wind.py, waves.py, shallow_water.py): wind (Isherwood 1972), mean wave drift,
 shallow water. Checks the sign conventions of the contract (X forward, Y to starboard, N to
 starboard; wind and waves come FROM their direction), exact zeros in calm deep water (the
 model with these components is the model without them, to the bit), published table values,

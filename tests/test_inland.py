@@ -1,4 +1,4 @@
-"""models/inland.py: the seed-002 (HERSO 1) hull, rudder and added-mass models.
+"""models/inland.py and models/resistance.py: the seed-002 (HERSO 1) hull, rudder and added-mass models.
 
 Checked against published numbers where there are any (ITTC 1957 line, the Holtrop & Mennen
 1982 worked example, a conventional-rudder table, momentum theory, slender-body theory, the
