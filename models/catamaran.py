@@ -23,16 +23,16 @@ is assembled from the project's components, each with its own source:
   which disagree by factors 1.7 (Y'_v) to 4.9 (N'_r). Surge terms X'_vv, X'_vr, X'_rr, which
   neither gives: the regressions of Yoshimura & Masumoto (2012, see YOSHIMURA) per demihull,
   summed (with the pooled m'_y). The linear derivatives Y_v, Y_r, N_v, N_r are functions of
-  the Froude number (`shipident.models.empirical.speed_dependent`, nominal coefficients 0, reference Fn
-  at the assumed 22 kn), the seed's "amended as functions of speed", for a fit to adjust; in
+  the Froude number (`shipident.models.empirical.speed_dependent`, nominal coefficients 0, reference
+  Fn at the assumed 22 kn), the seed's "amended as functions of speed", for a fit to adjust; in
   the exponential form (SPEED_FORM), so that a fit cannot reverse a derivative's sign.
-  The hull is wrapped in `shipident.models.shallow_water.ShallowWaterHull` (demihull B and Cb) so that
-  `--depth` works; `depth_validity` flags depths and speeds outside the corrections' range.
-* propulsion: `CatamaranWaterjets` = `shipident.models.waterjet.Waterjets(2, helm=True)` (momentum-flux
-  jets with reversing buckets, `catamaran_waterjet_parameters`), whose steady initial state
-  follows the ordered rpm (see the class).
-* environment: `IsherwoodWind` and `WaveDrift` (shipident.models.wind, .waves) on the overall beam; the
-  uniform current is handled by shipident.models.ship.flow.
+  The hull is wrapped in `shipident.models.shallow_water.ShallowWaterHull` (demihull B and Cb) so
+  that `--depth` works; `depth_validity` flags depths and speeds outside the corrections' range.
+* propulsion: `CatamaranWaterjets` = `shipident.models.waterjet.Waterjets(2, helm=True)`
+  (momentum-flux jets with reversing buckets, `catamaran_waterjet_parameters`), whose steady initial
+  state follows the ordered rpm (see the class).
+* environment: `IsherwoodWind` and `WaveDrift` (shipident.models.wind, .waves) on the overall beam;
+  the uniform current is handled by shipident.models.ship.flow.
 * added masses: Soding's m_x for two demihulls; m_y, J_z pooled from Clarke et al. (1983) for
   two demihulls (J_z with the demihulls' surge added mass at their lateral offsets,
   `clarke_added_masses`) and the DC372 acceleration derivatives (see the hull).
@@ -113,16 +113,16 @@ TRIAL_FILE = "trialdata/catamaran.yaml"
 
 #: Hull derivatives made functions of the Froude number (seed 000 Sec. 6).
 SPEED_DEPENDENT = ("Y_v", "Y_r", "N_v", "N_r")
-#: The form of their speed dependence (shipident.models.empirical.speed_factor): exponential, so that
-#: no derivative changes sign with speed. With the polynomial form the case-study fit
+#: The form of their speed dependence (shipident.models.empirical.speed_factor): exponential, so
+#: that no derivative changes sign with speed. With the polynomial form the case-study fit
 #: (trialdata/catamaran.yaml) reached 2.58 chi2 per dof only with Y_v and N_r changing sign
 #: within the trials' Froude numbers, and its nine-parameter predecessor with N_v and N_r
 #: reversed over the whole range: derivatives no hull has.
 SPEED_FORM = "exponential"
 
 #: Bucket position (0 up, 1 down) at which a 'buckets down' phase of a stop ends. The bucket
-#: servo (rate-limited tanh servo of shipident.models.waterjet) approaches 1 exponentially, with time
-#: constant jet_tau, over its last rate * jet_tau = 4 % of stroke; 99 % is reached jet_tau ln 4
+#: servo (rate-limited tanh servo of shipident.models.waterjet) approaches 1 exponentially, with
+#: time constant jet_tau, over its last rate * jet_tau = 4 % of stroke; 99 % is reached jet_tau ln 4
 #: = 0.14 s into that tail. The last 1 % changes the jets' axial force by 1 % of
 #: (1 + eta_rev) J, which the next phase (buckets still ordered down) then adds.
 BUCKET_DOWN = 0.99
@@ -331,9 +331,9 @@ class CatamaranHull(Component):
       induction of two such surfaces (biplane interference at a gap of three spans) is a few
       per cent, inside the regressions' scatter (an assumption, not a measured value).
     * Nonlinear terms: the cross-flow drag of the demihulls' sections, strip theory
-      (Fossen 2021 Sec. 6.4; shipident.models.empirical.cross_flow_integrals), with Hoerner's 2-D drag
-      coefficient C_cf of a demihull section (shipident.models.empirical.hoerner_cross_flow_cd at
-      B_demi/(2d)). The local lateral velocity v + x r is the same at both demihulls, so the
+      (Fossen 2021 Sec. 6.4; shipident.models.empirical.cross_flow_integrals), with Hoerner's 2-D
+      drag coefficient C_cf of a demihull section (shipident.models.empirical.hoerner_cross_flow_cd
+      at B_demi/(2d)). The local lateral velocity v + x r is the same at both demihulls, so the
       two hulls give twice one hull's integral; the lee hull's shielding by the weather hull
       is neglected (at the drift angles of these trials, below 15 deg, the weather hull's
       wake passes the lee hull: L tan(beta) < s). This replaces Kijima's (1990) |v|v, |r|r
@@ -386,7 +386,10 @@ class CatamaranHull(Component):
         u, w, U, r = v["u_r"], v["v_r"], v["U"], ctx.x["r"]
         rL = r * L
         q = 0.5 * rho * L * d
-        k = lambda name: self._coef(ctx, name)
+
+        def k(name):
+            return self._coef(ctx, name)
+
         X_R = N_R = 0
         for y in (-0.5 * self.s, 0.5 * self.s):
             u_k = u - y * r
@@ -437,10 +440,10 @@ def catamaran_lateral_parameters(L, b, d, Cb, mx_prime, clarke_masses, C_cf, whe
     Two estimates of the linear terms are pooled (`pooled`), because they disagree by more
     than either's own scatter and neither is clearly the better for the trial ship:
     * Clarke et al. (1983) for one demihull, summed over both (clarke_derivatives with half the
-      ship's m'_x each; clarke_masses = shipident.models.empirical.clarke_added_masses for two hulls):
-      its leading terms, pi (d/L)^2 (1, -1/2, 1/2, 1/4), are the slender-body lift of a plate of
-      span 2d, which the slender demihull (L/B 13) is, but the regression comes from merchant
-      monohulls at low Froude number (rigid free surface);
+      ship's m'_x each; clarke_masses = shipident.models.empirical.clarke_added_masses for two
+      hulls): its leading terms, pi (d/L)^2 (1, -1/2, 1/2, 1/4), are the slender-body lift of a
+      plate of span 2d, which the slender demihull (L/B 13) is, but the regression comes from
+      merchant monohulls at low Froude number (rigid free surface);
     * the Delft catamaran 372 (DC372, DC372_MMG): a high-speed catamaran of nearly the trial
       ship's proportions, at Fn 0.45, but a bare hull (no skegs) and one CFD study. Its
       linear derivatives make the bare hull course-unstable (Y'_v N'_r - N'_v (Y'_r - m') < 0),
@@ -468,10 +471,10 @@ def catamaran_lateral_parameters(L, b, d, Cb, mx_prime, clarke_masses, C_cf, whe
     for key in ("Y_v", "Y_r", "N_v", "N_r", "m_y", "J_z"):
         a, bb = clarke[key], dc[key]
         mmg = " (plus this ship's m'_x for the MMG form)" if key == "Y_r" else ""
-        src = (f"pooled prior ({rule[a * bb > 0]}, shipident.models.catamaran.pooled) of two estimates: "
-               f"{a:.4g} from {E.CLARKE}, one demihull of {where}, times 2 (no interference: "
-               f"shipident.models.catamaran.CatamaranHull){extra.get(key, '')}; and {bb:.4g}{mmg} for "
-               f"the Delft catamaran 372 from {DC372}")
+        src = (f"pooled prior ({rule[a * bb > 0]}, shipident.models.catamaran.pooled) of two "
+               f"estimates: {a:.4g} from {E.CLARKE}, one demihull of {where}, times 2 (no "
+               f"interference: shipident.models.catamaran.CatamaranHull){extra.get(key, '')}; and "
+               f"{bb:.4g}{mmg} for the Delft catamaran 372 from {DC372}")
         out.append(Parameter(key, pooled(a, bb), "-", *bounds.get(key, (None, None)), src,
                              desc[key]))
     out.append(Parameter(
@@ -521,8 +524,8 @@ def catamaran_parameters(particular, where=TRIAL_FILE):
     P = Parameter
     parts = f"{where} Lpp_m, B_demi_m, T_m, displacement_t, rho_kg_m3"
     am = E.clarke_added_masses(L, b, d, Cb, vol, rho, n_hulls=2, hull_spacing=sep)
-    twin = ("; 2 demihulls summed without interaction (shipident.models.empirical.clarke_added_masses; "
-            "assumed treatment)")
+    twin = ("; 2 demihulls summed without interaction "
+            "(shipident.models.empirical.clarke_added_masses; assumed treatment)")
     masses = [
         P("m_x", float(am["m_x"]), "-", 0.0, None, f"{E.SODING}; from {parts}{twin}",
           "added mass m'_x = m_x / ((rho/2) L^2 d)"),
@@ -597,8 +600,8 @@ def catamaran_parameters(particular, where=TRIAL_FILE):
 # -- the ship ---------------------------------------------------------------------------------
 
 def depth_validity(ship, U, depth):
-    """`shipident.models.shallow_water.shallow_water_validity` for this ship: whether a run at U (m/s) in
-    water `depth` (m) deep (<= 0 deep water) is inside the shallow-water corrections' range
+    """`shipident.models.shallow_water.shallow_water_validity` for this ship: whether a run at U
+    (m/s) in water `depth` (m) deep (<= 0 deep water) is inside the shallow-water corrections' range
     (h/T >= 1.2 and depth Froude number below 0.7). At the assumed 22 kn (Fn_h = 2.5 at
     h/T = 1.5, 1.8 at h/T = 3) the catamaran is supercritical in any depth the corrections
     are meant for: its shallow-water runs are flagged, not trusted."""

@@ -12,6 +12,8 @@ B-series propeller of that pitch), as four-quadrant characteristics with a pitch
 import math
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
+from scipy.optimize import least_squares
 
 from shipident.errors import UserError
 
@@ -265,7 +267,6 @@ class BladeElementCPP:
 
     # -- the BEM model (numpy) --------------------------------------------------------------
     def _geometry(self):
-        from scipy.interpolate import PchipInterpolator
 
         g, wts = np.polynomial.legendre.leggauss(self.N_RADII)
         lo = self.HUB
@@ -322,7 +323,6 @@ class BladeElementCPP:
         return T / q_ref, Q / q_ref
 
     def _calibrate(self):
-        from scipy.optimize import least_squares
 
         k = self.known
         J = np.linspace(0.0, 0.95 * k.J_max, 20)

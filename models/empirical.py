@@ -14,16 +14,12 @@ taken from public transcriptions that agree with each other, named below):
   system to the MMG one ((rho/2) L d U^2 for forces, (rho/2) L^2 d for masses).
 * `soding_surge_added_mass`: m_x = m / (pi sqrt(L^3/V) - 14) (Soding 1982, as given in Brix
   (ed.) 1993, Manoeuvring Technical Manual).
-* `momentum_thickness_added_masses`: the momentum-thickness approximation of seed 002
-  (Hargitai, Schweighofer, Simongati 2019): lambda11
-  and lambda22 as read from the garbled text, lambda66 with an unreadable factor that is a
-  coefficient here.
 * `ittc57_cf`, `ittc_resistance`, `wetted_surface_mumford`: ITTC 1957 model-ship correlation
   line with a form factor (ITTC Recommended Procedure 7.5-02-02-01, resistance test; the
   (1 + k) C_F + C_R decomposition), for resistance priors.
 * `speed_dependent`, `speed_dependent_parameters`, `speed_factor`: a derivative as a smooth
-  function of the instantaneous Froude number (seed 000: "hydrodynamic derivatives ... amended in term of the
-  speed", Sec. 6).
+  function of the instantaneous Froude number (seed 000: "hydrodynamic derivatives ... amended in
+  term of the speed", Sec. 6).
 * `KijimaHull`: a hull Component in Kijima's own form, with optional speed dependence.
 
 Non-dimensionalisation (MMG, Yasukawa & Yoshimura 2015): forces by (rho/2) L d U^2, yaw moment
@@ -45,7 +41,6 @@ from .ship import Component
 
 G = 9.81  # m/s2
 NU_SEA = 1.188e-6  # m2/s, sea water at 15 deg C (ITTC 7.5-02-01-03, fresh/sea water tables)
-NU_FRESH = 1.139e-6  # m2/s, fresh water at 15 deg C (same table)
 
 KIJIMA = ("Kijima, Nakiri & Tsutsui 1990 (MARSIM & ICSM'90 pp. 311-318; seed 000 ref. [8]); "
           "paper not available here: formulas as transcribed identically by several public "
@@ -54,17 +49,10 @@ CLARKE = ("Clarke, Gedling & Hine 1983 (Trans. RINA 125:45-68); paper not availa
           "regression formulas as reproduced by Fossen's MSS (clarke83.m) and other public "
           "codes, which agree; equation numbers unknown")
 SODING = "Soding 1982, m_x = m / (pi sqrt(L^3/V) - 14), as given in Brix (ed.) 1993"
-SEED002 = ("seed 002 (Hargitai, Schweighofer, Simongati 2019, HERSO 1), added masses from "
-           "momentum thickness")
 
 #: Kijima's nonlinear terms in the MMG v-form (see kijima_derivatives).
 KIJIMA_LATERAL = ("Y_v", "Y_r", "Y_vv", "Y_rr", "Y_vvr", "Y_vrr",
                   "N_v", "N_r", "N_vv", "N_rr", "N_vvr", "N_vrr")
-
-
-def froude_number(U, L, g=G):
-    """Length Froude number Fn = U / sqrt(g L) (U in m/s, L in m)."""
-    return U / ca.sqrt(g * L)
 
 
 # -- hydrodynamic derivatives -------------------------------------------------------------
@@ -207,38 +195,6 @@ def clarke_added_masses(L, B, d, Cb, volume, rho, n_hulls=1, hull_spacing=0.0):
             "J_z": n * (c["J_z"] + mx_h * offset2 / q_j)}
 
 
-def momentum_thickness_added_masses(rho, S, L_WL, B_WL, C_Fx, C_Rx, C_Fy, C_Ry, c66=0.05):
-    """Added masses from the momentum-thickness approximation of seed 002 (kg, kg, kg m2).
-
-        lambda11 = rho/8 S L_WL (5.14 C_Fx + C_Rx)
-        lambda22 = rho/8 S B_WL (5.14 C_Fy + C_Ry)
-        lambda66 = c66 lambda22 L_WL^2
-
-    S wetted surface (m2), L_WL, B_WL waterline length and breadth (m); C_Fx, C_Rx the
-    frictional and residual resistance coefficients in x, C_Fy, C_Ry their counterparts for
-    flow in y (seed 002 does not say how those are obtained). The extracted seed text shows
-    lambda11 and lambda22 as above (with a '-' that is the sign convention of the added-mass
-    derivatives, X_udot = -lambda11) and lambda66 only as 'lambda66 ... lambda22 ... L_WL'
-    with an unreadable factor: c66 replaces it.
-
-    Default c66 = 1/20 (assumed): for a sectional sway added mass distributed along the
-    length as (1 - (2x/L)^2) (an elliptic distribution, the slender-body shape of a hull
-    whose sections fine out at both ends) the yaw added inertia is lambda22 L^2/20; a uniform
-    distribution gives 1/12, an upper value. Check: the KVLCC2 MMG added masses give
-    J'_z / m'_y = 0.011 / 0.223 = 0.049 (Yasukawa & Yoshimura 2015), and Clarke's formulas
-    0.052 for KVLCC2.
-    """
-    l11 = rho / 8.0 * S * L_WL * (5.14 * C_Fx + C_Rx)
-    l22 = rho / 8.0 * S * B_WL * (5.14 * C_Fy + C_Ry)
-    return l11, l22, c66 * l22 * L_WL**2
-
-
-def to_prime_masses(m_x, m_y, J_z, rho, L, d):
-    """Dimensional added masses (kg, kg, kg m2) in the MMG system: (m'_x, m'_y, J'_z)."""
-    q = 0.5 * rho * L**2 * d
-    return m_x / q, m_y / q, J_z / (q * L**2)
-
-
 # -- resistance ---------------------------------------------------------------------------
 
 def ittc57_cf(Re):
@@ -294,8 +250,8 @@ def speed_dependent(ctx, name, fn_ref, g=G, form="polynomial"):
     the same to first order about Fn_ref but never of the other sign (`speed_factor`),
 
     Fn = U / sqrt(g L) with U = ctx.vars["U"] (the regularised speed through the water, from
-    shipident.models.ship.flow) and L = ctx.const["L"]. The form is relative (multiplicative), so NAME
-    keeps its meaning as the value at Fn_ref (the approach Froude number, say) and the
+    shipident.models.ship.flow) and L = ctx.const["L"]. The form is relative (multiplicative), so
+    NAME keeps its meaning as the value at Fn_ref (the approach Froude number, say) and the
     coefficients are dimensionless fractions per unit Fn; it equals NAME exactly at
     Fn = Fn_ref. Requires the parameters of `speed_dependent_parameters(name)`.
     """
@@ -449,8 +405,8 @@ def cross_flow_integrals(v, r, L, eps, n_strips=20):
 
         I_Y = int_{-L/2}^{L/2} (v + x r) |v + x r| dx,   I_N = int x (v + x r) |v + x r| dx
 
-    by the midpoint rule on n_strips equal strips, |.| smoothed as shipident.models.mmg.smooth_abs with
-    width eps (m/s). v in m/s, r in rad/s (SX or floats); returns (I_Y in m3/s2, I_N in m4/s2).
+    by the midpoint rule on n_strips equal strips, |.| smoothed as shipident.models.mmg.smooth_abs
+    with width eps (m/s). v in m/s, r in rad/s (SX or floats); returns (I_Y in m3/s2, I_N in m4/s2).
     For pure sway I_Y = v|v| L exactly; for pure yaw I_N = r|r| L^4/32, which the strips give
     0.5 % low at 20 strips (0.1 % at 40)."""
     dx = L / n_strips

@@ -82,10 +82,10 @@ class FourQuadrantSeries:
 
 
 # Roddy, Hess & Faller 2006 B4-70 P/D = 1.0, k = 0..30, columns (A_T, B_T, A_Q, B_Q) as in the
-# public Modelica ShipSIM function WageningenB_4Q_Matrix. The file states no scaling. Settled by continuity with
-# the first-quadrant polynomial at beta -> 0: C_T* = column / 100 and C_Q* = column / (-1000)
-# give K_T(J=0) = 0.4499 and K_Q(J=0) = 0.06607 against the B4-70 P/D 1.0 polynomial's 0.4547
-# and 0.06754 (-1.1 %, -2.2 %), and K_T, K_Q within 0.01 and 0.004 of it over J 0-0.8; the
+# public Modelica ShipSIM function WageningenB_4Q_Matrix. The file states no scaling. Settled by
+# continuity with the first-quadrant polynomial at beta -> 0: C_T* = column / 100 and C_Q* = column
+# / (-1000) give K_T(J=0) = 0.4499 and K_Q(J=0) = 0.06607 against the B4-70 P/D 1.0 polynomial's
+# 0.4547 and 0.06754 (-1.1 %, -2.2 %), and K_T, K_Q within 0.01 and 0.004 of it over J 0-0.8; the
 # leading terms then agree with an independent public file (MarPowSim
 # thrusterInit.m: A_T(1) 0.1782 vs 0.17802, B_T(1) -0.74777 vs -0.74797, B_Q(1) -0.11081 vs
 # -0.11038). The other sign of the Q columns would make the bollard torque negative, other
@@ -113,8 +113,9 @@ FOURQ_B4_70 = FourQuadrantSeries(
     [r[2] / -1000 for r in _RHF_B4_70], [r[3] / -1000 for r in _RHF_B4_70],
     name="Wageningen B4-70 P/D=1.0 four-quadrant series",
     source=("Roddy, Hess & Faller 2006 (NSWCCD-50-TR-2006/004) B4-70 P/D 1.0, k = 0..30, as "
-            "in the public Modelica ShipSIM WageningenB_4Q_Matrix; scaling C_T* = col/100, C_Q* = -col/1000 "
-            "settled by continuity with the B-series polynomial (models/fourquadrant.py)"))
+            "in the public Modelica ShipSIM WageningenB_4Q_Matrix; scaling C_T* = col/100, "
+            "C_Q* = -col/1000 settled by continuity with the B-series polynomial "
+            "(models/fourquadrant.py)"))
 
 #: Stored directly as C_T*, C_Q* in NTNU-MCS/MarPowSim thrusterInit.m (header cites
 #: Smogeli 2006; the propeller is not named; its KT0 = 0.445, KQ0 = 0.0666 match a B4-70 of
@@ -135,12 +136,6 @@ FOURQ_MARPOWSIM = FourQuadrantSeries(
      2.4595E-04, -1.6918E-03, 5.1603E-04, 1.1504E-03, -4.7976E-04, -1.4566E-03, 2.3280E-04],
     name="MarPowSim thrusterInit.m four-quadrant series",
     source="NTNU-MCS/MarPowSim Example/DrillingRigMSStoolbox/Files/thrusterInit.m")
-
-
-def hydrodynamic_pitch_angle(V_A, n, D):
-    """beta = atan2(V_A, 0.7 pi n D) (rad), numpy, for plots and tables; the SX model never
-    forms it (see the module docstring)."""
-    return np.arctan2(V_A, K07 * np.asarray(n) * D)
 
 
 def pitch_angle(P_D):

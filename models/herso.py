@@ -3,11 +3,12 @@ seed 002 (Hargitai, Schweighofer & Simongáti 2019, Periodica Polytechnica Trans
 47(2):111-117, doi:10.3311/PPtr.10609) in its five
 retrofit cases, built from existing components:
 
-* hull: `shipident.models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002 cross-flow
-  lateral force and moment, slender-body lift) on a `HoltropHull` of the case's particulars;
+* hull: `shipident.models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002
+  cross-flow lateral force and moment, slender-body lift) on a `HoltropHull` of the case's
+  particulars;
 * propulsion: `PowerLimitedShaft` (this module: the 780 kW Deutz RBV 8M 545, directly driven,
-  393 rpm at most) around `shipident.models.propulsors.ShaftPropellers` with the ducted Ka4-70 in nozzle
-  19A, P/D 1.175, D 1.55 m, Z = 4 (`Ka470Nozzle19A` made four-quadrant by
+  393 rpm at most) around `shipident.models.propulsors.ShaftPropellers` with the ducted Ka4-70 in
+  nozzle 19A, P/D 1.175, D 1.55 m, Z = 4 (`Ka470Nozzle19A` made four-quadrant by
   `design_characteristic`); case 5: `pump_propeller_scenario`, an ASSUMED characteristic;
 * rudder: `shipident.models.inland.CoefficientRudder` with `rudder_parameters` of the case's rudder
   system (4-bladed conventional 10.08 m2 in cases 1, 2, 5; 2-bladed fishtail 6.5 m2 in case 3;
@@ -78,7 +79,8 @@ KMH = 1.0 / 3.6
 TRIAL_FILE = "trialdata/herso1.yaml"
 SEED = "seed 002"
 
-CITATIONS = INLAND_CITATIONS[:2] + (  # the seed paper and Holtrop & Mennen, as in shipident.models.inland
+# the seed paper and Holtrop & Mennen, as in shipident.models.inland
+CITATIONS = INLAND_CITATIONS[:2] + (
     "Oosterveld, M.W.C. (1970) Wake adapted ducted propellers. NSMB Publ. 345 (Ka-series in "
     "nozzle 19A)",
     "Roddy, R.F., Hess, D.E., Faller, W.E. (2006) Neural network predictions of the 4-quadrant "
@@ -140,7 +142,8 @@ def herso_hull(pt):
 
 def kq_quadratic(char, J_range=KQ_FIT_J, n_points=81):
     """Least-squares quadratic K_Q(J) ~ a0 + a1 J + a2 J^2 of a characteristic's first quadrant
-    (shipident.models.fourquadrant.first_quadrant) over J_range; returns (a0, a1, a2, max residual)."""
+    (shipident.models.fourquadrant.first_quadrant) over J_range; returns (a0, a1, a2, max
+    residual)."""
     J = np.linspace(*J_range, n_points)
     KQ = first_quadrant(char, J)[1]
     a2, a1, a0 = np.polyfit(J, KQ, 2)

@@ -12,8 +12,8 @@ reference the paper names, in ship axes (X forward, Y to starboard, N turning to
   momentum theory, V_inf^2 = V_A^2 + 2T/(rho A_0) (the velocity at the disc is the half-way
   value (V_A + V_inf)/2, whose square is not linear in T). The far-field value is kept because
   (a) it is what the seed's tokens say, (b) it is the value the MMG standard uses in its
-  slipstream term (shipident.models.mmg: u_P^2 + 8T/(pi rho D^2)), (c) it makes the force linear in T.
-  A parameter k_slip scales the slipstream term: 1 = far field on the whole rudder area (the
+  slipstream term (shipident.models.mmg: u_P^2 + 8T/(pi rho D^2)), (c) it makes the force linear in
+  T. A parameter k_slip scales the slipstream term: 1 = far field on the whole rudder area (the
   seed); the disc value (V_A + V_inf)/2 instead gives 0.5 (light loading) to 0.25 (bollard);
   behind a nozzle, whose exit keeps the jet from contracting, momentum theory of the ducted
   disc gives 1 (light) to 0.5 (bollard); and only the part of a wide multi-blade rudder inside
@@ -34,8 +34,8 @@ reference the paper names, in ship axes (X forward, Y to starboard, N turning to
   lambda22 ~ (rho/8) S B_WL (5.14 C_Fy + C_Ry), lambda66 from lambda22 and L_WL with a factor
   the extraction lost. Plain functions at the end of this file.
 
-Smoothing (no if_else, casadi issue 2669): |x| -> x tanh(x/eps) (shipident.models.mmg.smooth_abs) with
-eps = U_eps (a speed, shipident.models.mmg.smoothing_widths) for velocities; |sin delta| with
+Smoothing (no if_else, casadi issue 2669): |x| -> x tanh(x/eps) (shipident.models.mmg.smooth_abs)
+with eps = U_eps (a speed, shipident.models.mmg.smoothing_widths) for velocities; |sin delta| with
 eps = SIN_EPS; the Reynolds number has a floor RE_FLOOR. Everything is zero or finite at rest
 (u = v = r = 0), at zero thrust and going astern.
 """

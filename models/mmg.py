@@ -1,8 +1,8 @@
 """The MMG standard method (Yasukawa & Yoshimura 2015, J. Mar. Sci. Technol. 20:37-52,
 doi:10.1007/s00773-014-0293-y) as force components for `shipident.models.ship.Ship`.
 
-Equation numbers: only eq. (4) (the motion equations, in shipident.models.ship.rigid_body) is cited by
-number; the paper's body was not available to check the numbering of the force expressions,
+Equation numbers: only eq. (4) (the motion equations, in shipident.models.ship.rigid_body) is cited
+by number; the paper's body was not available to check the numbering of the force expressions,
 so they are cited by the symbols the paper uses (hull: X'_H, Y'_H, N'_H polynomials with R'_0;
 propeller: X_P = (1 - t_P) T, K_T(J_P), the wake model with C_1, C_2, x'_P; rudder: F_N, U_R,
 alpha_R, u_R with epsilon, kappa, eta, v_R with gamma_R and l'_R, and X_R, Y_R, N_R with t_R,
@@ -15,8 +15,8 @@ into a dimensional form that is algebraically identical where the paper's form i
 finite everywhere else:
 
 * hull: (rho/2) L d U^2 Y'_v v' = (rho/2) L d Y'_v v U, the cubic terms divide by the
-  regularised U (shipident.models.ship.flow), and the resistance (rho/2) L d R'_0 U^2 is made odd in u,
-  so it still opposes the motion going astern;
+  regularised U (shipident.models.ship.flow), and the resistance (rho/2) L d R'_0 U^2 is made odd in
+  u, so it still opposes the motion going astern;
 * propeller: T = rho D^4 (k_0 n|n| + k_1 |n| u_P/D + k_2 u_P|u_P|/D^2), which is the paper's
   rho n^2 D^4 K_T(J_P) for n > 0, u_P > 0 and changes sign with (n, u_P) -> (-n, -u_P);
 * rudder: u_P sqrt(1 + 8 K_T/(pi J^2)) = sqrt(u_P^2 + 8 T/(pi rho D^2)), with a smooth positive
@@ -115,6 +115,8 @@ class MmgHull(Component):
         c, v = ctx.const, ctx.vars
         p = dict(ctx.p)
         if self.speed_dependent:
+            # lazy: shipident.models.empirical imports this module (smooth_abs), so a
+            # top-level import of it here would be circular
             from .empirical import speed_dependent
 
             for name in self.speed_dependent:

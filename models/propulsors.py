@@ -119,7 +119,8 @@ class ShaftPropellers(Component):
         N_k = -y_k X_k
 
     With `mmg_wake=True`, (1 - w_P0) is multiplied by the MMG wake change in manoeuvring
-    (Yasukawa & Yoshimura 2015, as shipident.models.mmg.MmgPropeller; needs C_1, C_2_plus, C_2_minus, x_P).
+    (Yasukawa & Yoshimura 2015, as shipident.models.mmg.MmgPropeller; needs C_1, C_2_plus,
+    C_2_minus, x_P).
 
     With `oblique_inflow=True` each shaft also sees its own cross flow (for twin screws, whose
     shafts sit in different flows in a turn): the geometric lateral velocity at the propellers

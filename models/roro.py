@@ -13,9 +13,9 @@ Components, in this order (shipident.models.plant requires the plant before the 
 
 1. `shipident.models.mmg.MmgHull` with
    * R'_0 from the Holtrop & Mennen (1982) resistance at the service speed
-     (`shipident.models.resistance.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the trial files
-     give L, B, T, volume; the form coefficients are assumed there, see `holtrop_hull`), plus
-     the wetted area of the rudder(s) as an appendage. MmgHull scales the resistance with U^2
+     (`shipident.models.resistance.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the
+     trial files give L, B, T, volume; the form coefficients are assumed there, see `holtrop_hull`),
+     plus the wetted area of the rudder(s) as an appendage. MmgHull scales the resistance with U^2
      (R'_0 constant), so the estimate is exact at the service speed only.
    * the lateral derivatives of Kijima, Nakiri & Tsutsui (1990) (`shipident.models.empirical.
      kijima_derivatives`), mapped to the MMG names: Y'_v, Y'_r, N'_v, N'_r, Y'_vvr, Y'_vrr,
@@ -29,9 +29,10 @@ Components, in this order (shipident.models.plant requires the plant before the 
      2012) are taken as the nearest published hull (SEIUN).
 2. `shipident.models.plant.Plant` (seed 001's plant: governor, 2-/4-stroke engine, CPP actuator,
    combinator or constant revolutions, load control, crash-stop program), parameters from
-   `shipident.models.plant_defaults.plant_parameters` with the trial files' power, rpm and propeller diameter.
-3. `shipident.models.propulsors.ShaftPropellers` with a controllable-pitch propeller built as seed 001
-   built its own (`BladeElementCPP`): the Wageningen B-series blade of the trial file's Z,
+   `shipident.models.plant_defaults.plant_parameters` with the trial files' power, rpm and propeller
+   diameter.
+3. `shipident.models.propulsors.ShaftPropellers` with a controllable-pitch propeller built as seed
+   001 built its own (`BladeElementCPP`): the Wageningen B-series blade of the trial file's Z,
    A_E/A_0, P/D turned about its spindle, its four-quadrant curves at every pitch from blade-
    element momentum theory with Glauert's empirical turbulent-wake correction, calibrated to
    and corrected to the B-series first quadrant at design pitch (Oosterveld & van Oossanen
@@ -41,8 +42,8 @@ Components, in this order (shipident.models.plant requires the plant before the 
    y = -/+ shaft_separation_m / 2 (port first), each in its own cross flow in a turn
    (`oblique_inflow`: the outer shaft in the full geometric cross flow at the stern, the inner
    one in the hull's lee with SEIUN MARU's flow-straightening fraction; assumed).
-4. `shipident.models.mmg.MmgRudder`: Ship 2's two rudders are modelled as ONE equivalent rudder of the
-   total area behind the mean slipstream of the two propellers (the MMG rudder reads the mean
+4. `shipident.models.mmg.MmgRudder`: Ship 2's two rudders are modelled as ONE equivalent rudder of
+   the total area behind the mean slipstream of the two propellers (the MMG rudder reads the mean
    thrust per disc), which is exact for straight running and symmetric loading; in a turn the
    inner and outer slipstreams differ and that difference is lost. Interaction coefficients
    t_R, a_H, x'_H, epsilon, kappa, gamma_R, l'_R from SEIUN MARU (single screw: an assumption
@@ -422,8 +423,9 @@ def roro_prior(particular):
 def _hull_parameters(f, where):
     P = Parameter
     h, res = f["hull"], f["res"]
-    src_R = (f"Holtrop & Mennen 1982 (shipident.models.resistance.holtrop_mennen_1982) at the service speed "
-             f"{f['U'] / KNOT:g} kn ({where} speed_kn): R_T = {f['R'] / 1e3:.0f} kN (R_F "
+    src_R = (f"Holtrop & Mennen 1982 (shipident.models.resistance.holtrop_mennen_1982) at the "
+             f"service speed {f['U'] / KNOT:g} kn ({where} speed_kn): "
+             f"R_T = {f['R'] / 1e3:.0f} kN (R_F "
              f"{float(res['R_F']) / 1e3:.0f}, 1 + k_1 = {float(res['one_plus_k1']):.3f}, R_W "
              f"{float(res['R_W']) / 1e3:.0f}, R_APP {float(res['R_APP']) / 1e3:.0f}, R_A "
              f"{float(res['R_A']) / 1e3:.0f} kN; F_n {float(res['Fn']):.3f}) on the hull form "
@@ -433,8 +435,8 @@ def _hull_parameters(f, where):
     am = clarke_added_masses(f["L"], f["B"], f["d"], f["C_B"], f["volume"], f["rho"])
     k = kijima_derivatives(f["L"], f["B"], f["d"], f["C_B"], m_prime, float(am["m_x"]))
     mmg = kijima_to_mmg(k)
-    kij = (f"Kijima et al. 1990 (shipident.models.empirical.kijima_derivatives) from {where} Lpp_m, B_m, "
-           "T_m, volume_m3")
+    kij = (f"Kijima et al. 1990 (shipident.models.empirical.kijima_derivatives) from {where} "
+           "Lpp_m, B_m, T_m, volume_m3")
     out = [P("R_0", f["R_0"], "-", 0.0, None, src_R,
              "resistance coefficient R'_0 in straight motion")]
     for key in ("X_vv", "X_vr", "X_rr", "X_vvvv"):
@@ -457,14 +459,15 @@ def _hull_parameters(f, where):
             out.append(P(name, float(mmg[name]), "-", lo, hi, src, f"hull derivative {name}'"))
     masses = [
         P("m_x", float(am["m_x"]), "-", 0.0, None,
-          f"Söding 1982 m_x = m / (pi sqrt(L^3/V) - 14) (shipident.models.empirical.clarke_added_masses) "
-          f"from {where} Lpp_m, volume_m3", "added mass m'_x = m_x / ((rho/2) L^2 d)"),
+          f"Söding 1982 m_x = m / (pi sqrt(L^3/V) - 14) "
+          f"(shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, volume_m3",
+          "added mass m'_x = m_x / ((rho/2) L^2 d)"),
         P("m_y", float(am["m_y"]), "-", 0.0, None,
-          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
-          "T_m, volume_m3", "added mass m'_y = m_y / ((rho/2) L^2 d)"),
+          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} "
+          "Lpp_m, B_m, T_m, volume_m3", "added mass m'_y = m_y / ((rho/2) L^2 d)"),
         P("J_z", float(am["J_z"]), "-", 0.0, None,
-          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
-          "T_m, volume_m3", "added moment of inertia J'_z = J_z / ((rho/2) L^4 d)"),
+          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} "
+          "Lpp_m, B_m, T_m, volume_m3", "added moment of inertia J'_z = J_z / ((rho/2) L^4 d)"),
         P("x_G", LCB_PCT / 100.0 * f["L"], "m", -0.5 * f["L"], 0.5 * f["L"],
           f"assumed: G above the assumed centre of buoyancy (lcb {LCB_PCT:g} % of L, "
           "shipident.models.roro.holtrop_hull; even keel)",
@@ -545,8 +548,9 @@ def _rudder_parameters(f, where):
         P("x_R", -0.5, "-", -1.0, 1.0, "assumed: rudder stock at the aft perpendicular",
           "x'_R: longitudinal rudder position, per L"),
         P("f_alpha", f_alpha, "-", 0.0, None,
-          f"Fujii & Tsuda 1961 f_alpha = 6.13 L/(L + 2.25) (shipident.models.roro.fujii_lift_slope) at an "
-          f"assumed aspect ratio {RUDDER_ASPECT:g} (rudder span not in the seed)",
+          f"Fujii & Tsuda 1961 f_alpha = 6.13 L/(L + 2.25) "
+          f"(shipident.models.roro.fujii_lift_slope) at an assumed aspect ratio "
+          f"{RUDDER_ASPECT:g} (rudder span not in the seed)",
           "rudder lift gradient coefficient"),
         P("eta", min(f["D"] / f["H_R"], 1.0), "-", 0.0, 1.0,
           f"D_P / H_R with {where} Dp_m and the span H_R = sqrt({RUDDER_ASPECT:g} x area per "
@@ -555,7 +559,8 @@ def _rudder_parameters(f, where):
         P("A_R", f["A_R"], "m2", 0.0, None, f"{where} AR_m2 (total{eq})",
           "profile area of the movable rudder(s)"),
         P("tau_R", 0.02 * f["L"] / f["U"], "s", 1e-6, None,
-          "assumed: 0.02 L/U_service, a small steering-gear lag (as shipident.models.ships for KVLCC2)",
+          "assumed: 0.02 L/U_service, a small steering-gear lag (as shipident.models.ships for "
+          "KVLCC2)",
           "time constant of the steering gear for small errors"),
     ]
     return out

@@ -199,7 +199,8 @@ def lackenby_resistance_factor(U, T_over_h, *, A_M, T):
     return 1 / (1 - d) ** 2
 
 
-#: The multipliers ShallowWaterHull applies to the MMG hull parameters (shipident.models.mmg.HULL_PARAMS).
+#: The multipliers ShallowWaterHull applies to the MMG hull parameters
+#: (shipident.models.mmg.HULL_PARAMS).
 HULL_FACTORS = ("R_0", "X_vv", "X_vr", "Y_v", "Y_r", "N_v", "N_r", "N_vvr", "N_vrr")
 #: The others, which ShallowWaterHull leaves in ctx.vars as "shallow_" + name.
 OTHER_FACTORS = ("one_minus_t_P", "one_minus_w_P0", "gamma_R", "m_y", "J_z")

@@ -13,8 +13,8 @@ The right-hand side `rhs(x, u, p, e) -> xdot` is assembled once, in SX, from
 Everything a component derives (thrust, rudder inflow, ...) can be published as a named output
 of the `aux` Function, so plots and metrics read the same expressions the dynamics use.
 
-Conventions (those of the command line, docs/cli.md): x0 along the initial heading, y0 to starboard; u forward
-and v to starboard at midship; r and psi positive to starboard; positive rudder turns the
+Conventions (those of the command line, docs/cli.md): x0 along the initial heading, y0 to starboard;
+u forward and v to starboard at midship; r and psi positive to starboard; positive rudder turns the
 ship to starboard.
 """
 
@@ -27,6 +27,7 @@ from scipy.optimize import brentq
 
 from shipident.errors import UserError
 
+from .operation import ShaftOperation
 from .parameters import ParameterSet
 
 CORE_STATES = ("u", "v", "r", "x0", "y0", "psi", "delta")
@@ -158,7 +159,8 @@ def rudder_servo(ctx):
 
 
 class Ship:
-    """A ship model. Build with `Ship.build(...)`; see shipident.models.ships for the built-in ones."""
+    """A ship model. Build with `Ship.build(...)`; see shipident.models.ships for the built-in
+    ones."""
 
     def __init__(self, *, name, case, title, particulars, L, rho, mass, U_service, params,
                  state_names, control_names, env_names, rhs, aux, has_astern, delta_max,
@@ -177,8 +179,6 @@ class Ship:
         self.components = tuple(components)
         self.const = dict(const)
         if operation is None:
-            from .operation import ShaftOperation
-
             operation = ShaftOperation()
         self.operation = operation
         # flow() handles a uniform current for every ship; components add what they model.

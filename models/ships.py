@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 from shipident.errors import UserError
 
+from .empirical import speed_dependent_parameters
 from .mmg import MmgHull, MmgPropeller, MmgRudder, smoothing_widths
 from .parameters import Parameter, ParameterSet
 from .ship import Ship
@@ -165,8 +166,9 @@ def _kvlcc2_parameters(trial_file, particular, L, U_service):
     ]
     servo = [
         P("tau_R", 0.02 * L / U_service, "s", 1e-6, None,
-          "assumed: 0.02 L/U_service, a small steering-gear lag (shipident.models.ship.rudder_servo). "
-          "RK4 with a step of L/U/40 stays stable (h/tau_R = 1.25 < 2.78). Measured on KVLCC2 "
+          "assumed: 0.02 L/U_service, a small steering-gear lag "
+          "(shipident.models.ship.rudder_servo). RK4 with a step of L/U/40 stays stable "
+          "(h/tau_R = 1.25 < 2.78). Measured on KVLCC2 "
           "L7 against tau_R/10: 35 deg turn advance +1.5e-4, tactical diameter +2e-5 "
           "(relative); 20/20 zig-zag 1st overshoot +0.04 deg (0.4 %), 2nd +2e-4 relative",
           "time constant of the steering gear for small errors"),
@@ -189,8 +191,6 @@ def build_kvlcc2(data, smoothing=None, speed_dependent=()):
         U_service = particular("speed_kn") * KNOT
     params = _kvlcc2_parameters(trial_file, particular, L, U_service)
     if speed_dependent:
-        from .empirical import speed_dependent_parameters
-
         params = ParameterSet(list(params) + [q for n in speed_dependent
                                               for q in speed_dependent_parameters(n)])
     const = {"L": L, "d": d, "rho": rho, "mass": rho * vol,

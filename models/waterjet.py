@@ -1,4 +1,5 @@
-"""Steerable waterjets with reversing buckets, as a force Component for `shipident.models.ship.Ship`.
+"""Steerable waterjets with reversing buckets, as a force Component for
+`shipident.models.ship.Ship`.
 
 Seed 000 (Mou, Zou & Zhang, the waterjet catamaran) replaced each
 waterjet of its catamaran by an equivalent rotatable propeller; its equations were lost with
@@ -29,9 +30,9 @@ Per jet k (port first, as the contract's slash lists), in ship axes at midship:
 
 with J_k = rho Q_k^2 / A_n the jet momentum flux, D_k = rho Q_k (1 - w) u the inlet momentum
 drag (both water-relative), d_k the nozzle deflection and b_k the reversing-bucket position
-(0 up, 1 fully down). Signs (as in `shipident.models.ship`: positive deflection turns the ship to starboard): a
-positive deflection sends the jet aft and to starboard, so its reaction pushes the stern to
-PORT, Y_k < 0, and with the jet aft of midship (x_k < 0) N_k = x_k Y_k > 0, a turn to
+(0 up, 1 fully down). Signs (as in `shipident.models.ship`: positive deflection turns the ship to
+starboard): a positive deflection sends the jet aft and to starboard, so its reaction pushes the
+stern to PORT, Y_k < 0, and with the jet aft of midship (x_k < 0) N_k = x_k Y_k > 0, a turn to
 starboard. Differential thrust alone turns the ship too: N = -sum y_k X_k, so a port jet
 (y < 0) running faster than the starboard one turns the ship to starboard, towards the slower
 jet (seed 000 Table 3, 1940/600 RPM). The inlet term is the lateral momentum of the water

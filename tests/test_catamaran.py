@@ -230,8 +230,8 @@ def test_steady_run_at_ordered_rpm(ship):
     assert ship.xdot(x, u)[0] == pytest.approx(0.0, abs=1e-9)
     assert ship.xdot(x, u)[i("jet_rpm_2")] == pytest.approx(0.0, abs=1e-9)
     U_full = ship.steady_speed(ship.operation.full_ahead(ship))
-    # the prior's design point (shipident.models.waterjet.catamaran_prior); the idle floor raises the
-    # engines' target by 0.019 rpm, 1e-5 relative, which the speed follows
+    # the prior's design point (shipident.models.waterjet.catamaran_prior); the idle floor raises
+    # the engines' target by 0.019 rpm, 1e-5 relative, which the speed follows
     assert U_full == pytest.approx(ship.U_service, rel=2e-5)
     assert U / U_full == pytest.approx(1000.0 / 1940.0, rel=2e-4)
     # without controls the jets keep the base class's self-propulsion point
@@ -371,9 +371,10 @@ def test_reported_revolutions_are_per_second(ship, turn30):
 def test_yoshimura_surge_terms_near_kvlcc2_tank_values():
     """The surge regressions (shipident.models.catamaran.yoshimura_surge) against the MMG standard's
     KVLCC2 tank values (Yasukawa & Yoshimura 2015, as coded in public projects: ShipMMG/shipmmg,
-    ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL; X'_vv -0.040, X'_vr 0.002, X'_rr 0.011; L 320 m, B 58 m, Cb 0.8098, m'_y 0.223): a
-    regression's scatter, so within 0.03 each; X'_vr only with its m'_y term (without it,
-    -0.20). Two identical hulls give twice one hull's values (the demihull treatment)."""
+    ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL; X'_vv -0.040, X'_vr 0.002, X'_rr 0.011;
+    L 320 m, B 58 m, Cb 0.8098, m'_y 0.223): a regression's scatter, so within 0.03 each; X'_vr
+    only with its m'_y term (without it, -0.20). Two identical hulls give twice one hull's values
+    (the demihull treatment)."""
     from shipident.models.catamaran import yoshimura_surge
 
     s = yoshimura_surge(320.0, 58.0, 0.8098, 0.223)
@@ -509,8 +510,8 @@ def test_cross_flow_integrals():
 
 
 def test_hoerner_coefficient():
-    """Hoerner's curve (shipident.models.empirical.HOERNER_CURVE): about 2 for a deep thin section, 0.83
-    for the demihull's B/(2T) = 1.0, falling towards 0.56 for a wide flat one; interpolation
+    """Hoerner's curve (shipident.models.empirical.HOERNER_CURVE): about 2 for a deep thin section,
+    0.83 for the demihull's B/(2T) = 1.0, falling towards 0.56 for a wide flat one; interpolation
     hits the table points."""
     assert E.hoerner_cross_flow_cd(0.01, 1.0) == pytest.approx(1.9661)
     # between the table points (0.988, 0.8284) and (1.3081, 0.7599)

@@ -142,31 +142,6 @@ def test_twin_hull_yaw_inertia_gains_offset_term():
     assert a1["J_z"] > a0["J_z"] and a1["m_y"] == a0["m_y"]
 
 
-# -- seed 002 momentum-thickness added masses --------------------------------------------------
-
-def test_momentum_thickness_added_masses_herso():
-    """HERSO 1 (seed 002 Table 1): lambda11 from the momentum-thickness formula, with the
-    ITTC-1957 C_F at the 11 km/h of Table 1 and a small C_R, is of the same order as Soding's
-    independent estimate (ratio within 1/4..4: two crude estimates, not a validation), and
-    lambda66 / (lambda22 L^2) is the stated coefficient (default 1/20, the KVLCC2 MMG ratio
-    J'_z/m'_y = 0.049 to within 3 %)."""
-    ts = load_trialset("herso1")
-    g = lambda k: ts.particular(k, 1)  # noqa: E731
-    L_WL, B, d, disp = g("LWL_m"), g("B_m"), g("T_m"), g("displacement_t")
-    rho = 1000.0
-    vol = disp * 1000.0 / rho
-    S = E.wetted_surface_mumford(L_WL, d, vol)
-    U = 11.0 / 3.6
-    C_F = float(E.ittc57_cf(U * L_WL / E.NU_FRESH))
-    l11, l22, l66 = E.momentum_thickness_added_masses(rho, S, L_WL, B, C_F, 0.0008, 0.2, 0.5)
-    soding = float(E.soding_surge_added_mass(g("Lpp_m"), vol, rho * vol))
-    assert 0.25 < l11 / soding < 4.0
-    assert l66 == pytest.approx(0.05 * l22 * L_WL**2)
-    assert rel(0.05, KVLCC2_MMG["J_z"] / KVLCC2_MMG["m_y"]) < 0.03
-    mx, my, jz = E.to_prime_masses(l11, l22, l66, rho, L_WL, d)
-    assert jz == pytest.approx(0.05 * my)
-
-
 # -- resistance -------------------------------------------------------------------------------
 
 def test_ittc57_line_values():

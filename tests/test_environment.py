@@ -1,6 +1,6 @@
-"""Environment components (models/wind.py, waves.py, shallow_water.py): wind (Isherwood 1972), mean wave drift,
-shallow water. Checks the sign conventions of the contract (X forward, Y to starboard, N to
-starboard; wind and waves come FROM their direction), exact zeros in calm deep water (the
+"""Environment components (models/wind.py, waves.py, shallow_water.py): wind (Isherwood 1972), mean
+wave drift, shallow water. Checks the sign conventions of the contract (X forward, Y to starboard, N
+to starboard; wind and waves come FROM their direction), exact zeros in calm deep water (the
 model with these components is the model without them, to the bit), published table values,
 wall-sided limits, smoothness (AD against finite differences) and the validity flags."""
 
@@ -64,7 +64,8 @@ def env_ship(base, dims, env_params):
 
 
 def component_function(component, params, const):
-    """A casadi Function (x, u, p, e) -> [X, Y, N] of one component behind shipident.models.ship.flow."""
+    """A casadi Function (x, u, p, e) -> [X, Y, N] of one component behind
+    shipident.models.ship.flow."""
     xs = ca.SX.sym("x", len(CORE_STATES))
     us = ca.SX.sym("u", len(CONTROLS))
     ps = ca.SX.sym("p", len(params))

@@ -258,8 +258,8 @@ def test_finite_at_rest_and_astern(ships, u, v, r, n, ft):
 
 @pytest.mark.parametrize("case", [1, 3, 4])
 def test_jet_rudder_force_is_the_turned_thrust(ships, case):
-    # Momentum theory (shipident.models.herso.momentum_bound_k_slip): at bollard the rudder at hard over
-    # turns the nozzle jet, of momentum flux T, through its angle: Y_R = -T sin(35 deg). At
+    # Momentum theory (shipident.models.herso.momentum_bound_k_slip): at bollard the rudder at hard
+    # over turns the nozzle jet, of momentum flux T, through its angle: Y_R = -T sin(35 deg). At
     # u = 0 the whole rudder inflow is the slipstream, so this holds to round-off.
     ship = ships[case]
     a = ship.aux_values(state(ship, delta=35 * DEG), ship.controls(0.0, N_MAX))

@@ -1,4 +1,5 @@
-"""models/inland.py and models/resistance.py: the seed-002 (HERSO 1) hull, rudder and added-mass models.
+"""models/inland.py and models/resistance.py: the seed-002 (HERSO 1) hull, rudder and added-mass
+models.
 
 Checked against published numbers where there are any (ITTC 1957 line, the Holtrop & Mennen
 1982 worked example, a conventional-rudder table, momentum theory, slender-body theory, the
@@ -52,9 +53,9 @@ def herso():
 
 @pytest.fixture(scope="module")
 def hull(herso):
-    # Particulars from shipident.trialdata/herso1.yaml; C_M, C_WP and lcb are not in the seed: assumed
-    # for a box-like Johann Welker hull (nearly rectangular midship section, full waterplane,
-    # centre of buoyancy slightly forward).
+    # Particulars from shipident.trialdata/herso1.yaml; C_M, C_WP and lcb are not in the seed:
+    # assumed for a box-like Johann Welker hull (nearly rectangular midship section, full
+    # waterplane, centre of buoyancy slightly forward).
     return HoltropHull(L=herso["LWL_m"], B=herso["B_m"], T_F=herso["T_m"], T_A=herso["T_m"],
                        volume=herso["displacement_t"] * 1000 / herso["rho_kg_m3"], lcb=1.0,
                        C_M=0.99, C_WP=0.93)

@@ -1,4 +1,5 @@
-"""The propulsion plant of seed 001 (Krüger & Haack 2004; models/plant.py, plant_defaults.py) on a toy ship.
+"""The propulsion plant of seed 001 (Krüger & Haack 2004; models/plant.py, plant_defaults.py) on a
+toy ship.
 
 The harness is a ship with a quadratic hull resistance, the Plant, and a toy CPP whose curves
 are quasi-static in the pitch (taken at one fixed advance ratio, so they do not depend on the

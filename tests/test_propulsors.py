@@ -1,7 +1,8 @@
-"""Propulsors (models/openwater.py, fourquadrant.py, cpp.py, propulsors.py): Wageningen B-series with its Reynolds correction and
-validity ranges, four-quadrant Fourier series, the seed 001 correction to a known propeller,
-controllable pitch, the ducted Ka4-70/19A, a tabulated propulsor, and the shaft-propeller and
-bow-thruster components in a built Ship (finite everywhere, signs, exact derivatives)."""
+"""Propulsors (models/openwater.py, fourquadrant.py, cpp.py, propulsors.py): Wageningen B-series
+with its Reynolds correction and validity ranges, four-quadrant Fourier series, the seed 001
+correction to a known propeller, controllable pitch, the ducted Ka4-70/19A, a tabulated propulsor,
+and the shaft-propeller and bow-thruster components in a built Ship (finite everywhere, signs, exact
+derivatives)."""
 
 import math
 from pathlib import Path

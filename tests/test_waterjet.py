@@ -4,11 +4,11 @@ starboard), the reversing bucket, the servos' rates, the engine lag, mirror symm
 values at rest and astern, exact derivatives, and the prior's consistency with the assumed
 speed and installed power of trialdata/catamaran.yaml.
 
-The test ship: KijimaHull with Kijima's derivatives for the two demihulls (shipident.models.empirical),
-the resistance coefficient R'_0 of the waterjet prior at the assumed 22 kn, Clarke/Soding
-added masses, and Waterjets(2) with catamaran_waterjet_parameters. Its surge terms X'_vv,
-X'_vr, X'_rr are zero (assumed for the test: they do not enter straight-line or initial-turn
-checks).
+The test ship: KijimaHull with Kijima's derivatives for the two demihulls
+(shipident.models.empirical), the resistance coefficient R'_0 of the waterjet prior at the assumed
+22 kn, Clarke/Soding added masses, and Waterjets(2) with catamaran_waterjet_parameters. Its surge
+terms X'_vv, X'_vr, X'_rr are zero (assumed for the test: they do not enter straight-line or
+initial-turn checks).
 """
 
 import math
