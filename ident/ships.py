@@ -11,7 +11,8 @@ from collections.abc import Mapping
 
 from .errors import UserError
 from .models.ship import Ship
-from .models.ships import ShipData, build, known_ships
+from .models.shipdata import ShipData
+from .models.ships import build, known_ships
 from .trials import TrialSet, load_trialset
 
 __all__ = ["ShipData", "build_ship", "build_ship_from", "known_ships", "load_ship", "ship_data"]

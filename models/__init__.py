@@ -4,7 +4,8 @@ open a file; `shipident.load_ship(name)` reads a built-in ship's trial file and 
 
 from .parameters import Parameter, ParameterSet
 from .ship import Component, Context, Ship
-from .ships import ShipData, build, known_ships
+from .shipdata import ShipData
+from .ships import build, known_ships
 
 __all__ = ["Parameter", "ParameterSet", "Ship", "Component", "Context", "ShipData", "build",
            "known_ships"]

@@ -95,6 +95,7 @@ from .operation import Event, Operation
 from .parameters import Parameter, ParameterSet
 from .shallow_water import ShallowWaterHull, shallow_water_validity
 from .ship import Component, Ship
+from .shipdata import ShipData
 from .waterjet import (
     ALLISON,
     CAT_C_R,
@@ -608,10 +609,26 @@ def depth_validity(ship, U, depth):
     return shallow_water_validity(U, depth, ship.const["d"], ship.L)
 
 
-def build_catamaran(data, speed_form=SPEED_FORM):
-    """The seed 000 catamaran (see the module docstring) from its particulars (a ShipData). No
-    cases. `speed_form`: the form of the hull derivatives' speed dependence
-    (shipident.models.empirical.speed_factor)."""
+def build_catamaran(data: ShipData, speed_form: str = SPEED_FORM) -> Ship:
+    """The seed 000 catamaran (see the module docstring) from its particulars. No cases.
+
+    Parameters
+    ----------
+    data : ShipData
+        The particulars of trialdata/catamaran.yaml: Lpp_m, LOA_m, B_m, B_demi_m, T_m,
+        demihull_separation_m, jet_nozzle_diameter_m (m), displacement_t (t), rho_kg_m3
+        (kg/m3), speed_kn (kn), n_jets, rpm_max_rpm (rpm), jet_deflection_max_deg (deg).
+    speed_form : str, optional
+        The form of the hull derivatives' speed dependence, one of
+        `shipident.models.empirical.SPEED_FORMS` (see
+        `shipident.models.empirical.speed_factor`); default SPEED_FORM, exponential.
+
+    Returns
+    -------
+    Ship
+        Two demihulls in shallow water, two steerable waterjets with reversing buckets, wind
+        and wave drift; valid astern.
+    """
     name, case = data.name, data.case
     particular = data.__getitem__
     g = _dims(particular)

@@ -74,6 +74,7 @@ from .parameters import Parameter, ParameterSet
 from .propulsors import BowThruster, ShaftPropellers, bow_thruster_parameters, shaft_parameters
 from .resistance import NU_FRESH_15C, HoltropHull, holtrop_mennen_1982, ittc57_cf
 from .ship import Component, Ship
+from .shipdata import ShipData
 
 KMH = 1.0 / 3.6
 TRIAL_FILE = "trialdata/herso1.yaml"
@@ -401,10 +402,29 @@ def _parameters(case, pt, hull, U_ref):
     return ParameterSet(params + masses + shaft + engine + rud + bt)
 
 
-def build_herso1(data):
-    """The ship `herso1` in case 1..5 from its particulars (a ShipData, the case's changes
-    applied; case None: case 1, the as-is ship, with a note in the title). UserError for
-    another case."""
+def build_herso1(data: ShipData) -> Ship:
+    """The ship `herso1` in one of its five retrofit cases, from its particulars.
+
+    Parameters
+    ----------
+    data : ShipData
+        The particulars of trialdata/herso1.yaml with the case's changes applied (Lpp_m,
+        LWL_m, B_m, T_m, Dp_m (m), AR_m2 (m2), displacement_t (t), rho_kg_m3 (kg/m3),
+        rpm_max_rpm (rpm), power_kW (kW), delta_max_deg (deg), Cb, PD, Z_blades, n_rudders,
+        rudder_type); ``data.case`` 1..5, or None for case 1 (the as-is ship, with a note in
+        the title).
+
+    Returns
+    -------
+    Ship
+        Cross-flow hull, power-limited shaft with the case's propulsor, coefficient rudder(s)
+        and a bow thruster; valid astern.
+
+    Raises
+    ------
+    UserError
+        For a case not in ``data.cases`` (1..5).
+    """
     case, note = _case(data)
     pt = dict(data.particulars)
     L, d, rho = pt["Lpp_m"], pt["T_m"], pt["rho_kg_m3"]

@@ -103,6 +103,7 @@ from .plant_defaults import plant_parameters
 from .propulsors import ShaftPropellers, shaft_parameters
 from .resistance import NU_SEA_15C, HoltropHull, holtrop_mennen_1982
 from .ship import Ship
+from .shipdata import ShipData
 
 KNOT = 1852.0 / 3600.0
 
@@ -582,8 +583,28 @@ def roro_parameters(name, particular, where):
     return ParameterSet(params), f
 
 
-def build_roro(data):
-    """Build `roro1` or `roro2` from its particulars (a ShipData)."""
+def build_roro(data: ShipData) -> Ship:
+    """Build `roro1` or `roro2` (see the module docstring) from its particulars.
+
+    Parameters
+    ----------
+    data : ShipData
+        The particulars of trialdata/roro1.yaml or roro2.yaml: Lpp_m, B_m, T_m (m),
+        volume_m3 (m3), rho_kg_m3 (kg/m3), speed_kn (kn), power_kW (kW), rpm_max_rpm (rpm),
+        Dp_m (m), PD, AEA0, Z_blades, n_shafts, shaft_separation_m (m), AR_m2 (m2),
+        n_rudders, delta_max_deg (deg), propulsion, crash_stop_program ("fitted" or not).
+
+    Returns
+    -------
+    Ship
+        A `RoroShip`: MMG hull, seed 001's propulsion plant, blade-element controllable-pitch
+        propeller(s) and MMG rudder(s); valid astern.
+
+    Raises
+    ------
+    UserError
+        For a ship name other than roro1 and roro2.
+    """
     name, case, where = data.name, data.case, data.where
     if name not in BUILDERS:
         raise UserError(f"shipident.models.roro builds {sorted(BUILDERS)}, not {name!r}")

@@ -20,6 +20,7 @@ ship to starboard.
 
 import copy
 import math
+from collections.abc import Mapping, Sequence
 
 import casadi as ca
 import numpy as np
@@ -198,28 +199,70 @@ class Ship:
 
     @property
     def nx(self):
+        """Number of states."""
         return len(self.state_names)
 
     @property
     def nu(self):
+        """Number of controls."""
         return len(self.control_names)
 
     @property
     def np(self):
+        """Number of parameters."""
         return len(self.params)
 
     @property
     def ne(self):
+        """Number of environment inputs."""
         return len(self.env_names)
 
     # -- building -------------------------------------------------------------------------
     @classmethod
-    def build(cls, *, name, case, title, particulars, params, components, const, U_service,
-              delta_max, rudder_rate_default, has_astern, citations=(), operation=None):
+    def build(cls, *, name: str, case: int | None, title: str, particulars: Mapping,
+              params: ParameterSet | Sequence, components: Sequence, const: Mapping[str, float],
+              U_service: float, delta_max: float, rudder_rate_default: float, has_astern: bool,
+              citations: Sequence[str] = (), operation=None) -> "Ship":
         """Assemble the SX right-hand side from `components` and wrap it in a Ship.
 
-        `const` must hold L (m), d (m), rho (kg/m3), mass (kg) and U_eps (m/s); components may
-        read further constants they document.
+        Parameters
+        ----------
+        name, case, title : str, int or None, str
+            The ship's name, its case (None for a ship without cases) and a one-line title.
+        particulars : mapping
+            Particular name -> value (units in the names), kept for reports.
+        params : ParameterSet or sequence of Parameter
+            Every parameter the components and the rigid body need (m_x, m_y, J_z, x_G, k_zG,
+            tau_R and each component's `requires`).
+        components : sequence of Component
+            The force components, in the order their forces are evaluated.
+        const : mapping of str to float
+            Must hold L (m), d (m), rho (kg/m3), mass (kg) and U_eps (m/s); components may
+            read further constants they document.
+        U_service : float
+            Service speed (m/s).
+        delta_max : float
+            Largest rudder (helm) angle (rad).
+        rudder_rate_default : float
+            Rudder (helm) rate used when a manoeuvre gives none (rad/s).
+        has_astern : bool
+            Whether the propulsor model is valid astern (crash stops, reversing).
+        citations : sequence of str, optional
+            The references of the model, for reports.
+        operation : Operation, optional
+            How manoeuvres order the ship's propulsion; default a `ShaftOperation` (the
+            throttle is n_cmd).
+
+        Returns
+        -------
+        Ship
+            The ship, with its CasADi Functions `rhs` (x, u, p, e) -> xdot and `aux`.
+
+        Raises
+        ------
+        ValueError
+            For a parameter the components need and `params` lacks, a state defined twice, or
+            a component whose derivatives do not match its states.
         """
         params = params if isinstance(params, ParameterSet) else ParameterSet(params)
         needed = {"m_x", "m_y", "J_z", "x_G", "k_zG", "tau_R"}
@@ -279,7 +322,18 @@ class Ship:
 
     # -- cheap variants ---------------------------------------------------------------------
     def with_params(self, **values):
-        """The same ship (same compiled rhs) with some parameter values changed."""
+        """The same ship (same compiled rhs) with some parameter values changed.
+
+        Parameters
+        ----------
+        **values : float
+            Parameter name -> new value, in the parameter's unit.
+
+        Returns
+        -------
+        Ship
+            A shallow copy with a new ParameterSet; the SX functions are shared.
+        """
         new = copy.copy(self)
         new.params = self.params.with_values(**values)
         return new
@@ -297,10 +351,22 @@ class Ship:
         return arr
 
     def initial_state(self, u0, controls=None):
-        """State of a straight run at speed u0 (m/s) with the rudder amidships. `controls`
-        (a control vector) lets components with states of their own (engines, jets) start at
-        the operating point those controls set; without it they start at the steady point
-        for u0."""
+        """State of a straight run with the rudder amidships.
+
+        Parameters
+        ----------
+        u0 : float
+            Surge speed (m/s).
+        controls : numpy.ndarray, optional
+            A control vector: components with states of their own (engines, jets) start at
+            the operating point those controls set; without it they start at the steady point
+            for u0.
+
+        Returns
+        -------
+        numpy.ndarray
+            The state vector, in state_names order (SI units, angles in rad).
+        """
         x = np.zeros(self.nx)
         x[0] = float(u0)
         i = len(CORE_STATES)
@@ -316,8 +382,29 @@ class Ship:
         return x
 
     def controls(self, delta_cmd=0.0, n_cmd=0.0, rudder_rate=None, **extra):
-        """A control vector in control_names order (rudder rate defaults to the ship's;
-        further controls of components by name, zero if not given)."""
+        """A control vector in control_names order.
+
+        Parameters
+        ----------
+        delta_cmd : float, optional
+            Ordered rudder (helm) angle (rad).
+        n_cmd : float, optional
+            Ordered propeller revolutions (1/s), for ships whose throttle is n_cmd.
+        rudder_rate : float, optional
+            Rudder rate (rad/s); default the ship's `rudder_rate_default`.
+        **extra : float
+            Further controls of components by name (in their units), zero if not given.
+
+        Returns
+        -------
+        numpy.ndarray
+            The control vector.
+
+        Raises
+        ------
+        UserError
+            For a control the ship does not have.
+        """
         rate = self.rudder_rate_default if rudder_rate is None else rudder_rate
         values = dict.fromkeys(self.control_names, 0.0)
         values.update(delta_cmd=delta_cmd, n_cmd=n_cmd, rudder_rate=rate)
@@ -329,7 +416,24 @@ class Ship:
         return np.array([values[k] for k in self.control_names], dtype=float)
 
     def environment(self, **values):
-        """An environment vector (env_names order), zero except the given entries."""
+        """An environment vector (env_names order), zero except the given entries.
+
+        Parameters
+        ----------
+        **values : float
+            Environment input name -> value (speeds m/s, directions rad, depth m, wave height
+            and length m).
+
+        Returns
+        -------
+        numpy.ndarray
+            The environment vector.
+
+        Raises
+        ------
+        UserError
+            For an unknown environment input.
+        """
         e = np.zeros(self.ne)
         for k, v in values.items():
             if k not in self.env_names:
@@ -339,12 +443,38 @@ class Ship:
         return e
 
     def xdot(self, x, u, p=None, e=None):
-        """Numeric rhs as a numpy vector."""
+        """The numeric right-hand side.
+
+        Parameters
+        ----------
+        x, u : array_like
+            State and control vectors (state_names, control_names order).
+        p : array_like or ParameterSet, optional
+            Parameter values; default the ship's own.
+        e : array_like, optional
+            Environment vector; default calm deep water (zeros).
+
+        Returns
+        -------
+        numpy.ndarray
+            dx/dt, in state_names order (per second).
+        """
         e = np.zeros(self.ne) if e is None else e
         return self.rhs(x, u, self._p(p), e).full().ravel()
 
     def aux_values(self, x, u, p=None, e=None):
-        """Numeric aux outputs as a dict name -> float."""
+        """The numeric auxiliary outputs (forces, accelerations, what components publish).
+
+        Parameters
+        ----------
+        x, u, p, e
+            As for `xdot`.
+
+        Returns
+        -------
+        dict of str to float
+            Output name -> value (SI units: N, N m, m/s2, ...).
+        """
         e = np.zeros(self.ne) if e is None else e
         out = self.aux.call({"x": x, "u": u, "p": self._p(p), "e": e})
         return {k: float(v) for k, v in out.items()}
@@ -362,15 +492,36 @@ class Ship:
         return self.xdot(self.initial_state(u0, u), u, p)[0]
 
     def steady_throttle(self, u0, values=None, p=None):
-        """The throttle level (the operation's throttle controls, in their unit) at which a
-        straight run at u0 (m/s) is steady (surge acceleration zero), the other controls at
-        `values`. UserError when no level reaches u0."""
+        """The throttle level at which a straight run is steady (surge acceleration zero).
+
+        Parameters
+        ----------
+        u0 : float
+            Approach speed (m/s), positive.
+        values : dict of str to float, optional
+            The other controls by name (in their units).
+        p : array_like or ParameterSet, optional
+            Parameter values; default the ship's own.
+
+        Returns
+        -------
+        float
+            The level of the operation's throttle controls, in their unit (1/s for n_cmd).
+
+        Raises
+        ------
+        UserError
+            When u0 is not a positive number or no throttle level holds u0.
+        """
         u0 = _positive(u0, "approach speed u0", "m/s")
         p = self._p(p)
         key = ("throttle", u0, p.tobytes(), tuple(sorted((values or {}).items())))
         if key in self._memo:
             return self._memo[key]
-        f = lambda level: self._surge(u0, self._throttled(values, level), p)  # noqa: E731
+
+        def f(level):
+            return self._surge(u0, self._throttled(values, level), p)
+
         if f(0.0) >= 0:
             raise UserError(f"ship {self.name!r}: at u0 = {u0:g} m/s the ship still "
                             "accelerates at the lowest throttle (below its idle speed), so no "
@@ -385,7 +536,25 @@ class Ship:
         return self._memo[key]
 
     def steady_speed(self, values, p=None):
-        """Steady straight-run speed (m/s) with the controls `values` (a dict by name)."""
+        """Steady straight-run speed with given controls.
+
+        Parameters
+        ----------
+        values : dict of str to float
+            Controls by name (in their units; rudder amidships).
+        p : array_like or ParameterSet, optional
+            Parameter values; default the ship's own.
+
+        Returns
+        -------
+        float
+            The speed (m/s) at which the surge acceleration is zero.
+
+        Raises
+        ------
+        UserError
+            When the controls give no thrust from rest or no steady speed.
+        """
         p = self._p(p)
         key = ("speed", p.tobytes(), tuple(sorted(values.items())))
         if key in self._memo:
@@ -393,7 +562,10 @@ class Ship:
         u = self.controls(**{k: v for k, v in values.items()
                              if k not in ("delta_cmd", "n_cmd", "rudder_rate")},
                           n_cmd=values.get("n_cmd", 0.0))
-        f = lambda s: self._surge(s, u, p)  # noqa: E731
+
+        def f(s):
+            return self._surge(s, u, p)
+
         if f(0.0) <= 0:
             raise UserError(f"ship {self.name!r}: no thrust from rest with {values}")
         hi = max(self.U_service, 1e-3)
@@ -405,12 +577,38 @@ class Ship:
         return self._memo[key]
 
     def self_propulsion_rps(self, u0, p=None):
-        """Propeller revolutions (1/s) at which a straight run at u0 (m/s) is steady (X = 0),
-        for a ship whose throttle is `n_cmd`."""
+        """Propeller revolutions at which a straight run is steady (X = 0), for a ship whose
+        throttle is `n_cmd`.
+
+        Parameters
+        ----------
+        u0 : float
+            Approach speed (m/s).
+        p : array_like or ParameterSet, optional
+            Parameter values; default the ship's own.
+
+        Returns
+        -------
+        float
+            Revolutions (1/s).
+        """
         return self.steady_throttle(u0, None, p)
 
     def self_propulsion_speed(self, rps, p=None):
-        """Steady straight-run speed (m/s) at propeller revolutions rps (1/s)."""
+        """Steady straight-run speed at given propeller revolutions.
+
+        Parameters
+        ----------
+        rps : float
+            Propeller revolutions (1/s), positive.
+        p : array_like or ParameterSet, optional
+            Parameter values; default the ship's own.
+
+        Returns
+        -------
+        float
+            Speed (m/s).
+        """
         rps = _positive(rps, "propeller revolutions", "1/s")
         return self.steady_speed({"n_cmd": rps}, p)
 

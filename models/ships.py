@@ -16,8 +16,7 @@ the public codes citing it hard-code:
 
 import importlib
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping, Sequence
 
 from shipident.errors import UserError
 
@@ -25,48 +24,9 @@ from .empirical import speed_dependent_parameters
 from .mmg import MmgHull, MmgPropeller, MmgRudder, smoothing_widths
 from .parameters import Parameter, ParameterSet
 from .ship import Ship
+from .shipdata import ShipData
 
 KNOT = 1852.0 / 3600.0
-
-
-@dataclass(frozen=True)
-class ShipData:
-    """What a builder needs to make a ship: its particulars, as data.
-
-    Attributes
-    ----------
-    name : str
-        The built-in ship (the builder's key), e.g. ``"kvlcc2_l7"``.
-    title : str
-        A one-line description for reports.
-    particulars : Mapping[str, float | str]
-        Particular name -> value, the unit in the name (``Lpp_m``, ``speed_kn``), with the
-        changes of `case` applied.
-    where : str
-        Where the particulars come from, as parameter sources cite it
-        (``"trialdata/roro1.yaml"``).
-    case : int or None
-        The ship's case (a retrofit variant), None for a ship without cases.
-    cases : Mapping[int, str]
-        Case number -> title, for ships that have cases.
-    """
-
-    name: str
-    title: str
-    particulars: Mapping = field(default_factory=dict)
-    where: str = ""
-    case: int | None = None
-    cases: Mapping = field(default_factory=dict)
-
-    def __getitem__(self, key):
-        """The value of particular `key`; UserError naming the source if there is none."""
-        try:
-            return self.particulars[key]
-        except KeyError:
-            raise UserError(f"{self.where}: ship {self.name!r} has no particular {key!r}") from None
-
-    def __contains__(self, key):
-        return key in self.particulars
 
 _ALL = "S1-S6 identical (public codes citing Yasukawa & Yoshimura 2015; paper table not checked)"
 _L7 = "S1, S2, S3 kvlcc2_l7, S5, S6 (citing Yasukawa & Yoshimura 2015; paper table not checked)"
@@ -176,12 +136,37 @@ def _kvlcc2_parameters(trial_file, particular, L, U_service):
     return ParameterSet(hull + masses + prop + rudder + servo)
 
 
-def build_kvlcc2(data, smoothing=None, speed_dependent=()):
-    """Build a KVLCC2 ship (`kvlcc2` or `kvlcc2_l7`) from its particulars (a ShipData);
-    `smoothing` overrides entries of shipident.models.mmg.smoothing_widths (tests use it to
-    measure what the smoothing changes); `speed_dependent` names hull derivatives made
-    functions of the Froude number (their coefficients NAME_fn1, NAME_fn2 nominal 0, relative
-    to the service Froude number)."""
+def build_kvlcc2(data: ShipData, smoothing: Mapping[str, float] | None = None,
+                 speed_dependent: Sequence[str] = ()) -> Ship:
+    """Build a KVLCC2 ship (`kvlcc2` or `kvlcc2_l7`): MMG hull, propeller and rudder with the
+    parameters of Yasukawa & Yoshimura (2015) (see the module docstring).
+
+    Parameters
+    ----------
+    data : ShipData
+        The ship's particulars: Lpp_m, T_m (m), rho_kg_m3 (kg/m3), volume_m3 (m3), xG_m (m),
+        Dp_m, HR_m (m), AR_m2 (m2), speed_kn (kn) or speed_m_s (m/s), rudder_max_deg (deg)
+        and rudder_rate_deg_s (deg/s).
+    smoothing : mapping of str to float, optional
+        Overrides of entries of `shipident.models.mmg.smoothing_widths` (U_eps in m/s, n_eps in
+        1/s, beta_eps in rad, slip_floor dimensionless); tests use it to measure what the
+        smoothing changes.
+    speed_dependent : sequence of str, optional
+        Hull derivatives made functions of the Froude number (their coefficients NAME_fn1,
+        NAME_fn2 nominal 0, relative to the service Froude number).
+
+    Returns
+    -------
+    Ship
+        The built ship, without a model valid astern (``has_astern=False``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown smoothing width.
+    UserError
+        For a particular the data does not have.
+    """
     name, case, trial_file = data.name, data.case, data.where
     particular = data.__getitem__
     L, d, rho, vol = (particular(k) for k in ("Lpp_m", "T_m", "rho_kg_m3", "volume_m3"))
@@ -225,17 +210,38 @@ for _module in ("catamaran", "herso", "roro"):
     _register(_module)
 
 
-def known_ships():
-    """Names of the built-in ships, sorted."""
+def known_ships() -> list[str]:
+    """Names of the built-in ships.
+
+    Returns
+    -------
+    list of str
+        The names `build` accepts, sorted.
+    """
     return sorted(_BUILDERS)
 
 
-def build(data, **options):
-    """A freshly built ship from `data` (a ShipData naming a built-in ship).
+def build(data: ShipData, **options) -> Ship:
+    """A freshly built ship from its particulars.
 
-    `options` go to the ship's builder (``smoothing=`` and ``speed_dependent=`` for KVLCC2,
-    ``speed_form=`` for the catamaran). UserError for an unknown ship, for a case given to a
-    ship without cases, and for a case a ship with cases does not have.
+    Parameters
+    ----------
+    data : ShipData
+        Names a built-in ship (`known_ships`) and holds its particulars (units in their names).
+    **options
+        Go to the ship's builder: ``smoothing=`` and ``speed_dependent=`` for KVLCC2
+        (`build_kvlcc2`), ``speed_form=`` for the catamaran.
+
+    Returns
+    -------
+    Ship
+        A new ship (its own SX right-hand side).
+
+    Raises
+    ------
+    UserError
+        For an unknown ship, for a case given to a ship without cases, and for a case a ship
+        with cases does not have.
     """
     if data.name not in _BUILDERS:
         raise UserError(f"unknown ship {data.name!r}; known ships: {', '.join(known_ships())}")

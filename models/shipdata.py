@@ -1,0 +1,48 @@
+"""`ShipData`: what a ship builder takes, a ship's particulars as data (the data layer,
+`shipident.ships`, makes it from the ship's trial file; `shipident.models.ships.build` hands it
+to the builder)."""
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from shipident.errors import UserError
+
+
+@dataclass(frozen=True)
+class ShipData:
+    """What a builder needs to make a ship: its particulars, as data.
+
+    Attributes
+    ----------
+    name : str
+        The built-in ship (the builder's key), e.g. ``"kvlcc2_l7"``.
+    title : str
+        A one-line description for reports.
+    particulars : Mapping[str, float | str]
+        Particular name -> value, the unit in the name (``Lpp_m``, ``speed_kn``), with the
+        changes of `case` applied.
+    where : str
+        Where the particulars come from, as parameter sources cite it
+        (``"trialdata/roro1.yaml"``).
+    case : int or None
+        The ship's case (a retrofit variant), None for a ship without cases.
+    cases : Mapping[int, str]
+        Case number -> title, for ships that have cases.
+    """
+
+    name: str
+    title: str
+    particulars: Mapping = field(default_factory=dict)
+    where: str = ""
+    case: int | None = None
+    cases: Mapping = field(default_factory=dict)
+
+    def __getitem__(self, key):
+        """The value of particular `key`; UserError naming the source if there is none."""
+        try:
+            return self.particulars[key]
+        except KeyError:
+            raise UserError(f"{self.where}: ship {self.name!r} has no particular {key!r}") from None
+
+    def __contains__(self, key):
+        return key in self.particulars
