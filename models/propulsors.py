@@ -18,7 +18,6 @@ and thrust deduction switch between their ahead and astern values with a tanh of
 u (1 - w) and (1 - t) T are continuous through zero anyway.
 """
 
-
 import casadi as ca
 
 from .cpp import BladeAngleCPP, BladeElementCPP, PitchSettings

@@ -19,8 +19,11 @@ import math
 import numpy as np
 import pytest
 
+from shipident.conditions import parse_conditions
 from shipident.errors import ManoeuvreError, UserError
+from shipident.fit import speed_dependence
 from shipident.models import empirical as E
+from shipident.models import ships
 from shipident.models.catamaran import (
     BUCKET_DOWN,
     BUILDERS,
@@ -33,6 +36,7 @@ from shipident.models.catamaran import (
     depth_validity,
     pooled,
     steady_engine_rpm,
+    yoshimura_surge,
 )
 from shipident.models.ship import ENV
 from shipident.ships import build_ship
@@ -195,7 +199,6 @@ def test_stop_sequences(ship):
 
 
 def _cond(**given):
-    from shipident.conditions import parse_conditions
 
     return parse_conditions(given)
 
@@ -354,7 +357,6 @@ def test_finite_at_rest_and_astern(ship, state):
 def test_registers_as_a_built_in_ship():
     """With BUILDERS in shipident.models.ships._BUILDERS the ship loads by
     name and the simulator accepts it by name with the contract's conditions."""
-    from shipident.models import ships
 
     assert ships._BUILDERS["catamaran"] is BUILDERS["catamaran"]
     assert "catamaran" in ships.known_ships()
@@ -375,7 +377,6 @@ def test_yoshimura_surge_terms_near_kvlcc2_tank_values():
     L 320 m, B 58 m, Cb 0.8098, m'_y 0.223): a regression's scatter, so within 0.03 each; X'_vr
     only with its m'_y term (without it, -0.20). Two identical hulls give twice one hull's values
     (the demihull treatment)."""
-    from shipident.models.catamaran import yoshimura_surge
 
     s = yoshimura_surge(320.0, 58.0, 0.8098, 0.223)
     for k, tank in (("X_vv", -0.040), ("X_vr", 0.002), ("X_rr", 0.011)):
@@ -466,7 +467,6 @@ def test_speed_dependence_flags_a_derivative_that_changes_sign(ship):
     Y_v_fn1 = 4.7 (the value a polynomial-form fit reached) the 1000 rpm zig-zag (Fn 0.09-0.22
     against Fn_ref 0.60) takes Y_v through zero; at 1.0 it stays negative; the built-in
     exponential form never changes sign; speed-independent derivatives are not listed."""
-    from shipident.fit import speed_dependence
 
     zz = "zigzag:30/30,n=5"
     slow = {"rpm": "1000/1000"}

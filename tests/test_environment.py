@@ -13,15 +13,18 @@ from scipy.special import i1, k1
 
 from shipident.models import ParameterSet
 from shipident.models.mmg import MmgPropeller, MmgRudder
+from shipident.models.parameters import Parameter
 from shipident.models.shallow_water import (
     FN_H_MAX,
     H_OVER_T_MIN,
     ShallowWaterHull,
     depth_ratio,
+    lackenby_resistance_factor,
+    lackenby_speed_loss,
     shallow_water_factors,
     shallow_water_validity,
 )
-from shipident.models.ship import CONTROLS, CORE_STATES, ENV, Context, Ship, flow
+from shipident.models.ship import CONTROLS, CORE_STATES, ENV, Component, Context, Ship, flow
 from shipident.models.waves import WaveDrift, ursell_reflection, wave_drift, wave_parameters
 from shipident.models.wind import (
     ISHERWOOD_ANGLES_DEG,
@@ -470,7 +473,6 @@ def test_lackenby_speed_loss():
     0.1242 (A_M/h^2 - 0.05) + 1 - sqrt(tanh(g h/V^2)) within the documented smoothing
     (6e-4 at the A_M/h^2 = 0.05 kink, < 1e-4 away from it); the resistance factor grows as the
     water gets shallower and the ship faster; slopes finite at rest and in deep water."""
-    from shipident.models.shallow_water import lackenby_resistance_factor, lackenby_speed_loss
     T, B = 2.7, 9.5  # HERSO 1 (seed 002 Table 1)
     A_M = 0.99 * B * T
     for U in (0.0, 1.0, 3.0, 10.0):
@@ -498,8 +500,6 @@ def test_lackenby_speed_loss():
 def test_shallow_water_wraps_any_hull_reading_the_names(dims, base):
     """The wrapper scales exactly the corrected names the wrapped hull reads, keeps its name
     and parameters, and refuses a hull that reads none of them."""
-    from shipident.models.parameters import Parameter
-    from shipident.models.ship import Component
 
     class SwayOnly(Component):
         name = "toy_hull"

@@ -45,6 +45,9 @@ from shipident.models.propulsors import (
     shaft_parameters,
 )
 from shipident.models.ship import Component
+from shipident.models.ships import _kvlcc2_parameters
+from shipident.ships import load_ship
+from shipident.trials import load_trialset
 
 REF = yaml.safe_load((Path(__file__).parent / "data" / "propulsors" /
                       "reference_values.yaml").read_text())
@@ -676,9 +679,6 @@ def test_corrected_four_quadrant_reproduces_the_mmg_propeller_ship(kvlcc2_known)
     quadrant series corrected to the KVLCC2 K_T polynomial (with the MMG wake model): the same
     self-propulsion revolutions and the same accelerations in a turn (1e-4 relative: the
     correction's fit and the smoothing floors differ), but valid astern."""
-    from shipident.models.ships import _kvlcc2_parameters
-    from shipident.ships import load_ship
-    from shipident.trials import load_trialset
 
     mmg = load_ship("kvlcc2_l7")
     ts = load_trialset("kvlcc2_l7")

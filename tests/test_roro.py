@@ -8,9 +8,11 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 from shipident.conditions import parse_conditions
 from shipident.errors import UserError
+from shipident.fit import fit
 from shipident.models.roro import (
     BUILDERS,
     KNOT,
@@ -21,6 +23,7 @@ from shipident.models.roro import (
 )
 from shipident.ships import build_ship
 from shipident.simulation import prepare, simulate
+from shipident.specs import parse_spec
 from shipident.trials import load_trialset
 
 _SIMS = {}
@@ -65,7 +68,6 @@ def test_both_ships_build_with_plant_states_and_lever_controls(ships):
 
 def test_kijima_cubic_term_is_the_least_squares_fit_of_the_modulus_term():
     # independent check by quadrature of the normal equation of c x|x| ~ c3 x^3 on [0, a]
-    from scipy.integrate import quad
 
     a, c = 0.4, -0.78
     c3 = quad(lambda x: c * x**2 * x**3, 0, a)[0] / quad(lambda x: x**6, 0, a)[0]
@@ -149,7 +151,6 @@ def test_steady_approach_below_full_ahead_and_full_ahead_start_above(ships):
 
 
 def test_stop_sequences_map_to_levers(ships):
-    from shipident.specs import parse_spec
 
     ship = ships["roro2"]
     cond = parse_conditions({})
@@ -328,7 +329,6 @@ def test_turning_fit_with_the_plant_in_the_loop_converges_and_verifies():
     approach stays at the plant's steady point (the revolutions are no NLP variable when the
     lever is the throttle; before, a free revolution variable no control read made the
     covariance's constraint Jacobian singular). Ship 1's Table 4 turn with N_r free."""
-    from shipident.fit import fit
 
     res = fit("roro1", free=["N_r"], only=["turn35"])
     assert res.success and res.verification["ok"]
