@@ -1,13 +1,14 @@
 """The built-in ship `herso1`: the inland motor cargo vessel MV HERSO 1 (Johann Welker type) of
 seed 002 (Hargitai, Schweighofer & Simongáti 2019, Periodica Polytechnica Transp. Eng.
-47(2):111-117, doi:10.3311/PPtr.10609; /work/shared/seeds/002_fa17b9f124ba349a.txt) in its five
+47(2):111-117, doi:10.3311/PPtr.10609) in its five
 retrofit cases, built from existing components:
 
-* hull: `shipident.models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002 cross-flow
-  lateral force and moment, slender-body lift) on a `HoltropHull` of the case's particulars;
+* hull: `shipident.models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002
+  cross-flow lateral force and moment, slender-body lift) on a `HoltropHull` of the case's
+  particulars;
 * propulsion: `PowerLimitedShaft` (this module: the 780 kW Deutz RBV 8M 545, directly driven,
-  393 rpm at most) around `shipident.models.propulsors.ShaftPropellers` with the ducted Ka4-70 in nozzle
-  19A, P/D 1.175, D 1.55 m, Z = 4 (`Ka470Nozzle19A` made four-quadrant by
+  393 rpm at most) around `shipident.models.propulsors.ShaftPropellers` with the ducted Ka4-70 in
+  nozzle 19A, P/D 1.175, D 1.55 m, Z = 4 (`Ka470Nozzle19A` made four-quadrant by
   `design_characteristic`); case 5: `pump_propeller_scenario`, an ASSUMED characteristic;
 * rudder: `shipident.models.inland.CoefficientRudder` with `rudder_parameters` of the case's rudder
   system (4-bladed conventional 10.08 m2 in cases 1, 2, 5; 2-bladed fishtail 6.5 m2 in case 3;
@@ -48,44 +49,39 @@ import numpy as np
 
 from shipident.errors import UserError
 
+from .fourquadrant import (
+    FOURQ_B4_70,
+    Corrected4Q,
+    Rotated,
+    design_characteristic,
+    first_quadrant,
+    pitch_angle,
+)
 from .inland import CITATIONS as INLAND_CITATIONS
 from .inland import (
-    NU_FRESH_15C,
     CoefficientRudder,
     CrossFlowHull,
-    HoltropHull,
     cross_flow_hull_parameters,
-    holtrop_mennen_1982,
-    ittc57_cf,
     momentum_thickness_added_masses,
     rudder_coefficients,
     rudder_parameters,
     slipstream_area_fraction,
 )
 from .mmg import smooth_switch, smoothing_widths, soft_floor
+from .openwater import Ka470Nozzle19A, pump_propeller_scenario
 from .operation import ShaftOperation
 from .parameters import Parameter, ParameterSet
-from .propulsors import (
-    FOURQ_B4_70,
-    BowThruster,
-    Corrected4Q,
-    Ka470Nozzle19A,
-    Rotated,
-    ShaftPropellers,
-    bow_thruster_parameters,
-    design_characteristic,
-    first_quadrant,
-    pitch_angle,
-    pump_propeller_scenario,
-    shaft_parameters,
-)
+from .propulsors import BowThruster, ShaftPropellers, bow_thruster_parameters, shaft_parameters
+from .resistance import NU_FRESH_15C, HoltropHull, holtrop_mennen_1982, ittc57_cf
 from .ship import Component, Ship
+from .shipdata import ShipData
 
 KMH = 1.0 / 3.6
 TRIAL_FILE = "trialdata/herso1.yaml"
 SEED = "seed 002"
 
-CITATIONS = INLAND_CITATIONS[:2] + (  # the seed paper and Holtrop & Mennen, as in shipident.models.inland
+# the seed paper and Holtrop & Mennen, as in shipident.models.inland
+CITATIONS = INLAND_CITATIONS[:2] + (
     "Oosterveld, M.W.C. (1970) Wake adapted ducted propellers. NSMB Publ. 345 (Ka-series in "
     "nozzle 19A)",
     "Roddy, R.F., Hess, D.E., Faller, W.E. (2006) Neural network predictions of the 4-quadrant "
@@ -147,7 +143,8 @@ def herso_hull(pt):
 
 def kq_quadratic(char, J_range=KQ_FIT_J, n_points=81):
     """Least-squares quadratic K_Q(J) ~ a0 + a1 J + a2 J^2 of a characteristic's first quadrant
-    (shipident.models.propulsors.first_quadrant) over J_range; returns (a0, a1, a2, max residual)."""
+    (shipident.models.fourquadrant.first_quadrant) over J_range; returns (a0, a1, a2, max
+    residual)."""
     J = np.linspace(*J_range, n_points)
     KQ = first_quadrant(char, J)[1]
     a2, a1, a0 = np.polyfit(J, KQ, 2)
@@ -405,10 +402,29 @@ def _parameters(case, pt, hull, U_ref):
     return ParameterSet(params + masses + shaft + engine + rud + bt)
 
 
-def build_herso1(data):
-    """The ship `herso1` in case 1..5 from its particulars (a ShipData, the case's changes
-    applied; case None: case 1, the as-is ship, with a note in the title). UserError for
-    another case."""
+def build_herso1(data: ShipData) -> Ship:
+    """The ship `herso1` in one of its five retrofit cases, from its particulars.
+
+    Parameters
+    ----------
+    data : ShipData
+        The particulars of trialdata/herso1.yaml with the case's changes applied (Lpp_m,
+        LWL_m, B_m, T_m, Dp_m (m), AR_m2 (m2), displacement_t (t), rho_kg_m3 (kg/m3),
+        rpm_max_rpm (rpm), power_kW (kW), delta_max_deg (deg), Cb, PD, Z_blades, n_rudders,
+        rudder_type); ``data.case`` 1..5, or None for case 1 (the as-is ship, with a note in
+        the title).
+
+    Returns
+    -------
+    Ship
+        Cross-flow hull, power-limited shaft with the case's propulsor, coefficient rudder(s)
+        and a bow thruster; valid astern.
+
+    Raises
+    ------
+    UserError
+        For a case not in ``data.cases`` (1..5).
+    """
     case, note = _case(data)
     pt = dict(data.particulars)
     L, d, rho = pt["Lpp_m"], pt["T_m"], pt["rho_kg_m3"]

@@ -3,20 +3,19 @@ CPP on a combinator, crash-stop program fitted) and `roro2` (twin screw, 4-strok
 CPPs at constant revolutions with load control, no crash-stop program on board).
 
 Source of the ships and their trials: S. Krüger, T. Haack (2004), Design of propulsion control
-systems based on the simulation of nautical manoeuvres, PRADS 2004 (seed file
-/work/shared/seeds/001_7b29706de6517052.txt), Tables 2-6; particulars in trialdata/roro1.yaml and
-trialdata/roro2.yaml (most of them assumed there, each saying why). The seed's own simulator is a
-Söding (1984) body-force model whose hull coefficients are not published, so the hull here is an
-ESTIMATE from the particulars, and every number below is a Parameter naming its source or saying
-that it is assumed.
+systems based on the simulation of nautical manoeuvres, PRADS 2004 (seed 001), Tables 2-6;
+particulars in trialdata/roro1.yaml and trialdata/roro2.yaml (most of them assumed there, each
+saying why). The seed's own simulator is a Söding (1984) body-force model whose hull
+coefficients are not published, so the hull here is an ESTIMATE from the particulars, and every
+number below is a Parameter naming its source or saying that it is assumed.
 
 Components, in this order (shipident.models.plant requires the plant before the propellers):
 
 1. `shipident.models.mmg.MmgHull` with
    * R'_0 from the Holtrop & Mennen (1982) resistance at the service speed
-     (`shipident.models.inland.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the trial files
-     give L, B, T, volume; the form coefficients are assumed there, see `holtrop_hull`), plus
-     the wetted area of the rudder(s) as an appendage. MmgHull scales the resistance with U^2
+     (`shipident.models.resistance.holtrop_mennen_1982`) on the hull form of `holtrop_hull` (the
+     trial files give L, B, T, volume; the form coefficients are assumed there, see `holtrop_hull`),
+     plus the wetted area of the rudder(s) as an appendage. MmgHull scales the resistance with U^2
      (R'_0 constant), so the estimate is exact at the service speed only.
    * the lateral derivatives of Kijima, Nakiri & Tsutsui (1990) (`shipident.models.empirical.
      kijima_derivatives`), mapped to the MMG names: Y'_v, Y'_r, N'_v, N'_r, Y'_vvr, Y'_vrr,
@@ -30,9 +29,10 @@ Components, in this order (shipident.models.plant requires the plant before the 
      2012) are taken as the nearest published hull (SEIUN).
 2. `shipident.models.plant.Plant` (seed 001's plant: governor, 2-/4-stroke engine, CPP actuator,
    combinator or constant revolutions, load control, crash-stop program), parameters from
-   `shipident.models.plant.plant_parameters` with the trial files' power, rpm and propeller diameter.
-3. `shipident.models.propulsors.ShaftPropellers` with a controllable-pitch propeller built as seed 001
-   built its own (`BladeElementCPP`): the Wageningen B-series blade of the trial file's Z,
+   `shipident.models.plant_defaults.plant_parameters` with the trial files' power, rpm and propeller
+   diameter.
+3. `shipident.models.propulsors.ShaftPropellers` with a controllable-pitch propeller built as seed
+   001 built its own (`BladeElementCPP`): the Wageningen B-series blade of the trial file's Z,
    A_E/A_0, P/D turned about its spindle, its four-quadrant curves at every pitch from blade-
    element momentum theory with Glauert's empirical turbulent-wake correction, calibrated to
    and corrected to the B-series first quadrant at design pitch (Oosterveld & van Oossanen
@@ -42,8 +42,8 @@ Components, in this order (shipident.models.plant requires the plant before the 
    y = -/+ shaft_separation_m / 2 (port first), each in its own cross flow in a turn
    (`oblique_inflow`: the outer shaft in the full geometric cross flow at the stern, the inner
    one in the hull's lee with SEIUN MARU's flow-straightening fraction; assumed).
-4. `shipident.models.mmg.MmgRudder`: Ship 2's two rudders are modelled as ONE equivalent rudder of the
-   total area behind the mean slipstream of the two propellers (the MMG rudder reads the mean
+4. `shipident.models.mmg.MmgRudder`: Ship 2's two rudders are modelled as ONE equivalent rudder of
+   the total area behind the mean slipstream of the two propellers (the MMG rudder reads the mean
    thrust per disc), which is exact for straight running and symmetric loading; in a turn the
    inner and outer slipstreams differ and that difference is lost. Interaction coefficients
    t_R, a_H, x'_H, epsilon, kappa, gamma_R, l'_R from SEIUN MARU (single screw: an assumption
@@ -93,14 +93,17 @@ from scipy.optimize import brentq
 
 from shipident.errors import UserError
 
+from .cpp import BladeElementCPP
 from .empirical import clarke_added_masses, kijima_derivatives
-from .inland import NU_SEA_15C, HoltropHull, holtrop_mennen_1982
 from .mmg import MmgHull, MmgRudder, smoothing_widths
 from .operation import Operation
 from .parameters import Parameter, ParameterSet
-from .plant import Plant, plant_parameters
-from .propulsors import BladeElementCPP, ShaftPropellers, shaft_parameters
+from .plant import Plant
+from .plant_defaults import plant_parameters
+from .propulsors import ShaftPropellers, shaft_parameters
+from .resistance import NU_SEA_15C, HoltropHull, holtrop_mennen_1982
 from .ship import Ship
+from .shipdata import ShipData
 
 KNOT = 1852.0 / 3600.0
 
@@ -138,8 +141,9 @@ SEIUN_SRC = ("SEIUN MARU (C_b 0.508, fine single-screw hull), Yoshimura & Masumo
              "as transcribed in nikpau/mmgdynamics calibrated_vessels.py, not checked against "
              "the paper; taken as the nearest published fine hull (assumed transferable)")
 
-#: MMG wake change in manoeuvring (KVLCC2, Yasukawa & Yoshimura 2015 as in the public codes,
-#: ../shared/reference/kvlcc2_mmg_standard.yaml): the only published set here.
+#: MMG wake change in manoeuvring (KVLCC2, Yasukawa & Yoshimura 2015 as coded in public
+#: projects: ShipMMG/shipmmg, ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL): the only
+#: published set here.
 KVLCC2_WAKE = {"C_1": 2.0, "C_2_plus": 1.6, "C_2_minus": 1.1}
 
 #: rudder aspect ratio (span^2 / area) assumed for the lift slope and the span
@@ -420,8 +424,9 @@ def roro_prior(particular):
 def _hull_parameters(f, where):
     P = Parameter
     h, res = f["hull"], f["res"]
-    src_R = (f"Holtrop & Mennen 1982 (shipident.models.inland.holtrop_mennen_1982) at the service speed "
-             f"{f['U'] / KNOT:g} kn ({where} speed_kn): R_T = {f['R'] / 1e3:.0f} kN (R_F "
+    src_R = (f"Holtrop & Mennen 1982 (shipident.models.resistance.holtrop_mennen_1982) at the "
+             f"service speed {f['U'] / KNOT:g} kn ({where} speed_kn): "
+             f"R_T = {f['R'] / 1e3:.0f} kN (R_F "
              f"{float(res['R_F']) / 1e3:.0f}, 1 + k_1 = {float(res['one_plus_k1']):.3f}, R_W "
              f"{float(res['R_W']) / 1e3:.0f}, R_APP {float(res['R_APP']) / 1e3:.0f}, R_A "
              f"{float(res['R_A']) / 1e3:.0f} kN; F_n {float(res['Fn']):.3f}) on the hull form "
@@ -431,8 +436,8 @@ def _hull_parameters(f, where):
     am = clarke_added_masses(f["L"], f["B"], f["d"], f["C_B"], f["volume"], f["rho"])
     k = kijima_derivatives(f["L"], f["B"], f["d"], f["C_B"], m_prime, float(am["m_x"]))
     mmg = kijima_to_mmg(k)
-    kij = (f"Kijima et al. 1990 (shipident.models.empirical.kijima_derivatives) from {where} Lpp_m, B_m, "
-           "T_m, volume_m3")
+    kij = (f"Kijima et al. 1990 (shipident.models.empirical.kijima_derivatives) from {where} "
+           "Lpp_m, B_m, T_m, volume_m3")
     out = [P("R_0", f["R_0"], "-", 0.0, None, src_R,
              "resistance coefficient R'_0 in straight motion")]
     for key in ("X_vv", "X_vr", "X_rr", "X_vvvv"):
@@ -455,14 +460,15 @@ def _hull_parameters(f, where):
             out.append(P(name, float(mmg[name]), "-", lo, hi, src, f"hull derivative {name}'"))
     masses = [
         P("m_x", float(am["m_x"]), "-", 0.0, None,
-          f"Söding 1982 m_x = m / (pi sqrt(L^3/V) - 14) (shipident.models.empirical.clarke_added_masses) "
-          f"from {where} Lpp_m, volume_m3", "added mass m'_x = m_x / ((rho/2) L^2 d)"),
+          f"Söding 1982 m_x = m / (pi sqrt(L^3/V) - 14) "
+          f"(shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, volume_m3",
+          "added mass m'_x = m_x / ((rho/2) L^2 d)"),
         P("m_y", float(am["m_y"]), "-", 0.0, None,
-          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
-          "T_m, volume_m3", "added mass m'_y = m_y / ((rho/2) L^2 d)"),
+          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} "
+          "Lpp_m, B_m, T_m, volume_m3", "added mass m'_y = m_y / ((rho/2) L^2 d)"),
         P("J_z", float(am["J_z"]), "-", 0.0, None,
-          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} Lpp_m, B_m, "
-          "T_m, volume_m3", "added moment of inertia J'_z = J_z / ((rho/2) L^4 d)"),
+          f"Clarke et al. 1983 (shipident.models.empirical.clarke_added_masses) from {where} "
+          "Lpp_m, B_m, T_m, volume_m3", "added moment of inertia J'_z = J_z / ((rho/2) L^4 d)"),
         P("x_G", LCB_PCT / 100.0 * f["L"], "m", -0.5 * f["L"], 0.5 * f["L"],
           f"assumed: G above the assumed centre of buoyancy (lcb {LCB_PCT:g} % of L, "
           "shipident.models.roro.holtrop_hull; even keel)",
@@ -505,8 +511,9 @@ def _propeller_parameters(f, where, particular):
         # change with drift the single-screw regression does not describe, so it has none
         wake = dict(KVLCC2_WAKE, x_P=-0.5,
                     source=("assumed: KVLCC2 values of the MMG standard method (Yasukawa & "
-                            "Yoshimura 2015 as in the public codes, ../shared/reference/"
-                            "kvlcc2_mmg_standard.yaml), the only published set; x'_P = -0.5 "
+                            "Yoshimura 2015 as coded in public projects: ShipMMG/"
+                            "shipmmg, ShipMMG.jl, nikpau/mmgdynamics, MarWaltz/TUD_RL), "
+                            "the only published set; x'_P = -0.5 "
                             "(propeller at the aft perpendicular)"))
     return shaft_parameters(D_P=f["D"], y_P=y, w_P0=f["w"], t_P=f["t"], source=src, cpp=True,
                             mmg_wake=wake, dphi_gain=False, oblique=oblique)
@@ -542,8 +549,9 @@ def _rudder_parameters(f, where):
         P("x_R", -0.5, "-", -1.0, 1.0, "assumed: rudder stock at the aft perpendicular",
           "x'_R: longitudinal rudder position, per L"),
         P("f_alpha", f_alpha, "-", 0.0, None,
-          f"Fujii & Tsuda 1961 f_alpha = 6.13 L/(L + 2.25) (shipident.models.roro.fujii_lift_slope) at an "
-          f"assumed aspect ratio {RUDDER_ASPECT:g} (rudder span not in the seed)",
+          f"Fujii & Tsuda 1961 f_alpha = 6.13 L/(L + 2.25) "
+          f"(shipident.models.roro.fujii_lift_slope) at an assumed aspect ratio "
+          f"{RUDDER_ASPECT:g} (rudder span not in the seed)",
           "rudder lift gradient coefficient"),
         P("eta", min(f["D"] / f["H_R"], 1.0), "-", 0.0, 1.0,
           f"D_P / H_R with {where} Dp_m and the span H_R = sqrt({RUDDER_ASPECT:g} x area per "
@@ -552,7 +560,8 @@ def _rudder_parameters(f, where):
         P("A_R", f["A_R"], "m2", 0.0, None, f"{where} AR_m2 (total{eq})",
           "profile area of the movable rudder(s)"),
         P("tau_R", 0.02 * f["L"] / f["U"], "s", 1e-6, None,
-          "assumed: 0.02 L/U_service, a small steering-gear lag (as shipident.models.ships for KVLCC2)",
+          "assumed: 0.02 L/U_service, a small steering-gear lag (as shipident.models.ships for "
+          "KVLCC2)",
           "time constant of the steering gear for small errors"),
     ]
     return out
@@ -574,8 +583,28 @@ def roro_parameters(name, particular, where):
     return ParameterSet(params), f
 
 
-def build_roro(data):
-    """Build `roro1` or `roro2` from its particulars (a ShipData)."""
+def build_roro(data: ShipData) -> Ship:
+    """Build `roro1` or `roro2` (see the module docstring) from its particulars.
+
+    Parameters
+    ----------
+    data : ShipData
+        The particulars of trialdata/roro1.yaml or roro2.yaml: Lpp_m, B_m, T_m (m),
+        volume_m3 (m3), rho_kg_m3 (kg/m3), speed_kn (kn), power_kW (kW), rpm_max_rpm (rpm),
+        Dp_m (m), PD, AEA0, Z_blades, n_shafts, shaft_separation_m (m), AR_m2 (m2),
+        n_rudders, delta_max_deg (deg), propulsion, crash_stop_program ("fitted" or not).
+
+    Returns
+    -------
+    Ship
+        A `RoroShip`: MMG hull, seed 001's propulsion plant, blade-element controllable-pitch
+        propeller(s) and MMG rudder(s); valid astern.
+
+    Raises
+    ------
+    UserError
+        For a ship name other than roro1 and roro2.
+    """
     name, case, where = data.name, data.case, data.where
     if name not in BUILDERS:
         raise UserError(f"shipident.models.roro builds {sorted(BUILDERS)}, not {name!r}")

@@ -7,69 +7,31 @@ derivatives, interaction factors) are in the builders' modules, each with its so
 
 KVLCC2 parameters: Yasukawa & Yoshimura 2015 (J. Mar. Sci. Technol. 20:37-52) give one set for
 the KVLCC2 model. The paper's tables were not retrievable here, so the values are those that
-the public codes citing it hard-code, as collected in ../shared/reference/kvlcc2_mmg_standard.yaml:
+the public codes citing it hard-code:
   S1 ShipMMG/shipmmg (tests/test_mmg_3dof.py, shipmmg_example.ipynb)
   S2 ShipMMG/ShipMMG.jl (src/data.jl)
   S3 nikpau/mmgdynamics (calibrated_vessels.py)   S4 MarWaltz/TUD_RL (MMG_KVLCC2.py)
-  S5, S6 unattributed public code files (see the reference file).
+  S5, S6 unattributed public code files.
 """
 
 import importlib
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass, field
+from collections.abc import Mapping, Sequence
 
 from shipident.errors import UserError
 
+from .empirical import speed_dependent_parameters
 from .mmg import MmgHull, MmgPropeller, MmgRudder, smoothing_widths
 from .parameters import Parameter, ParameterSet
 from .ship import Ship
+from .shipdata import ShipData
 
 KNOT = 1852.0 / 3600.0
 
-
-@dataclass(frozen=True)
-class ShipData:
-    """What a builder needs to make a ship: its particulars, as data.
-
-    Attributes
-    ----------
-    name : str
-        The built-in ship (the builder's key), e.g. ``"kvlcc2_l7"``.
-    title : str
-        A one-line description for reports.
-    particulars : Mapping[str, float | str]
-        Particular name -> value, the unit in the name (``Lpp_m``, ``speed_kn``), with the
-        changes of `case` applied.
-    where : str
-        Where the particulars come from, as parameter sources cite it
-        (``"trialdata/roro1.yaml"``).
-    case : int or None
-        The ship's case (a retrofit variant), None for a ship without cases.
-    cases : Mapping[int, str]
-        Case number -> title, for ships that have cases.
-    """
-
-    name: str
-    title: str
-    particulars: Mapping = field(default_factory=dict)
-    where: str = ""
-    case: int | None = None
-    cases: Mapping = field(default_factory=dict)
-
-    def __getitem__(self, key):
-        """The value of particular `key`; UserError naming the source if there is none."""
-        try:
-            return self.particulars[key]
-        except KeyError:
-            raise UserError(f"{self.where}: ship {self.name!r} has no particular {key!r}") from None
-
-    def __contains__(self, key):
-        return key in self.particulars
-
 _ALL = "S1-S6 identical (public codes citing Yasukawa & Yoshimura 2015; paper table not checked)"
 _L7 = "S1, S2, S3 kvlcc2_l7, S5, S6 (citing Yasukawa & Yoshimura 2015; paper table not checked)"
-_REF = "../shared/reference/kvlcc2_mmg_standard.yaml"
+_REF = ("public codes: S1 ShipMMG/shipmmg, S2 ShipMMG.jl, S3 nikpau/mmgdynamics, "
+        "S4 MarWaltz/TUD_RL, S5-S6 unattributed")
 
 CITATIONS = (
     "Yasukawa, H., Yoshimura, Y. (2015) Introduction of MMG standard method for ship maneuvering "
@@ -164,8 +126,9 @@ def _kvlcc2_parameters(trial_file, particular, L, U_service):
     ]
     servo = [
         P("tau_R", 0.02 * L / U_service, "s", 1e-6, None,
-          "assumed: 0.02 L/U_service, a small steering-gear lag (shipident.models.ship.rudder_servo). "
-          "RK4 with a step of L/U/40 stays stable (h/tau_R = 1.25 < 2.78). Measured on KVLCC2 "
+          "assumed: 0.02 L/U_service, a small steering-gear lag "
+          "(shipident.models.ship.rudder_servo). RK4 with a step of L/U/40 stays stable "
+          "(h/tau_R = 1.25 < 2.78). Measured on KVLCC2 "
           "L7 against tau_R/10: 35 deg turn advance +1.5e-4, tactical diameter +2e-5 "
           "(relative); 20/20 zig-zag 1st overshoot +0.04 deg (0.4 %), 2nd +2e-4 relative",
           "time constant of the steering gear for small errors"),
@@ -173,12 +136,37 @@ def _kvlcc2_parameters(trial_file, particular, L, U_service):
     return ParameterSet(hull + masses + prop + rudder + servo)
 
 
-def build_kvlcc2(data, smoothing=None, speed_dependent=()):
-    """Build a KVLCC2 ship (`kvlcc2` or `kvlcc2_l7`) from its particulars (a ShipData);
-    `smoothing` overrides entries of shipident.models.mmg.smoothing_widths (tests use it to
-    measure what the smoothing changes); `speed_dependent` names hull derivatives made
-    functions of the Froude number (their coefficients NAME_fn1, NAME_fn2 nominal 0, relative
-    to the service Froude number)."""
+def build_kvlcc2(data: ShipData, smoothing: Mapping[str, float] | None = None,
+                 speed_dependent: Sequence[str] = ()) -> Ship:
+    """Build a KVLCC2 ship (`kvlcc2` or `kvlcc2_l7`): MMG hull, propeller and rudder with the
+    parameters of Yasukawa & Yoshimura (2015) (see the module docstring).
+
+    Parameters
+    ----------
+    data : ShipData
+        The ship's particulars: Lpp_m, T_m (m), rho_kg_m3 (kg/m3), volume_m3 (m3), xG_m (m),
+        Dp_m, HR_m (m), AR_m2 (m2), speed_kn (kn) or speed_m_s (m/s), rudder_max_deg (deg)
+        and rudder_rate_deg_s (deg/s).
+    smoothing : mapping of str to float, optional
+        Overrides of entries of `shipident.models.mmg.smoothing_widths` (U_eps in m/s, n_eps in
+        1/s, beta_eps in rad, slip_floor dimensionless); tests use it to measure what the
+        smoothing changes.
+    speed_dependent : sequence of str, optional
+        Hull derivatives made functions of the Froude number (their coefficients NAME_fn1,
+        NAME_fn2 nominal 0, relative to the service Froude number).
+
+    Returns
+    -------
+    Ship
+        The built ship, without a model valid astern (``has_astern=False``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown smoothing width.
+    UserError
+        For a particular the data does not have.
+    """
     name, case, trial_file = data.name, data.case, data.where
     particular = data.__getitem__
     L, d, rho, vol = (particular(k) for k in ("Lpp_m", "T_m", "rho_kg_m3", "volume_m3"))
@@ -188,8 +176,6 @@ def build_kvlcc2(data, smoothing=None, speed_dependent=()):
         U_service = particular("speed_kn") * KNOT
     params = _kvlcc2_parameters(trial_file, particular, L, U_service)
     if speed_dependent:
-        from .empirical import speed_dependent_parameters
-
         params = ParameterSet(list(params) + [q for n in speed_dependent
                                               for q in speed_dependent_parameters(n)])
     const = {"L": L, "d": d, "rho": rho, "mass": rho * vol,
@@ -224,17 +210,38 @@ for _module in ("catamaran", "herso", "roro"):
     _register(_module)
 
 
-def known_ships():
-    """Names of the built-in ships, sorted."""
+def known_ships() -> list[str]:
+    """Names of the built-in ships.
+
+    Returns
+    -------
+    list of str
+        The names `build` accepts, sorted.
+    """
     return sorted(_BUILDERS)
 
 
-def build(data, **options):
-    """A freshly built ship from `data` (a ShipData naming a built-in ship).
+def build(data: ShipData, **options) -> Ship:
+    """A freshly built ship from its particulars.
 
-    `options` go to the ship's builder (``smoothing=`` and ``speed_dependent=`` for KVLCC2,
-    ``speed_form=`` for the catamaran). UserError for an unknown ship, for a case given to a
-    ship without cases, and for a case a ship with cases does not have.
+    Parameters
+    ----------
+    data : ShipData
+        Names a built-in ship (`known_ships`) and holds its particulars (units in their names).
+    **options
+        Go to the ship's builder: ``smoothing=`` and ``speed_dependent=`` for KVLCC2
+        (`build_kvlcc2`), ``speed_form=`` for the catamaran.
+
+    Returns
+    -------
+    Ship
+        A new ship (its own SX right-hand side).
+
+    Raises
+    ------
+    UserError
+        For an unknown ship, for a case given to a ship without cases, and for a case a ship
+        with cases does not have.
     """
     if data.name not in _BUILDERS:
         raise UserError(f"unknown ship {data.name!r}; known ships: {', '.join(known_ships())}")

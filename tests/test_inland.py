@@ -1,4 +1,5 @@
-"""models/inland.py: the seed-002 (HERSO 1) hull, rudder and added-mass models.
+"""models/inland.py and models/resistance.py: the seed-002 (HERSO 1) hull, rudder and added-mass
+models.
 
 Checked against published numbers where there are any (ITTC 1957 line, the Holtrop & Mennen
 1982 worked example, a conventional-rudder table, momentum theory, slender-body theory, the
@@ -13,25 +14,27 @@ import numpy as np
 import pytest
 
 from shipident.models.inland import (
-    NU_FRESH_15C,
     RUDDER_PARAMS,
     CoefficientRudder,
     CrossFlowHull,
-    HoltropHull,
     added_inertia_yaw,
     added_mass_surge,
     aspect_ratio_lift_slope,
     cross_flow_hull_parameters,
-    holtrop_mennen_1982,
-    ittc57_cf,
     momentum_thickness_added_masses,
     rudder_coefficients,
     rudder_parameters,
     slipstream_area_fraction,
-    ufc_deep_water_lateral_drag,
 )
 from shipident.models.mmg import smoothing_widths
 from shipident.models.parameters import Parameter, ParameterSet
+from shipident.models.resistance import (
+    NU_FRESH_15C,
+    HoltropHull,
+    holtrop_mennen_1982,
+    ittc57_cf,
+    ufc_deep_water_lateral_drag,
+)
 from shipident.models.ship import Component, Ship
 from shipident.trials import load_trialset
 
@@ -50,9 +53,9 @@ def herso():
 
 @pytest.fixture(scope="module")
 def hull(herso):
-    # Particulars from shipident.trialdata/herso1.yaml; C_M, C_WP and lcb are not in the seed: assumed
-    # for a box-like Johann Welker hull (nearly rectangular midship section, full waterplane,
-    # centre of buoyancy slightly forward).
+    # Particulars from shipident.trialdata/herso1.yaml; C_M, C_WP and lcb are not in the seed:
+    # assumed for a box-like Johann Welker hull (nearly rectangular midship section, full
+    # waterplane, centre of buoyancy slightly forward).
     return HoltropHull(L=herso["LWL_m"], B=herso["B_m"], T_F=herso["T_m"], T_A=herso["T_m"],
                        volume=herso["displacement_t"] * 1000 / herso["rho_kg_m3"], lcb=1.0,
                        C_M=0.99, C_WP=0.93)

@@ -1,4 +1,5 @@
-"""The propulsion plant of seed 001 (Krüger & Haack 2004; models/plant.py) on a toy ship.
+"""The propulsion plant of seed 001 (Krüger & Haack 2004; models/plant.py, plant_defaults.py) on a
+toy ship.
 
 The harness is a ship with a quadratic hull resistance, the Plant, and a toy CPP whose curves
 are quasi-static in the pitch (taken at one fixed advance ratio, so they do not depend on the
@@ -30,11 +31,11 @@ from shipident.models.plant import (
     N_EPS,
     Plant,
     dead_zone,
-    plant_parameters,
     smooth_max,
     smooth_min,
     smooth_table,
 )
+from shipident.models.plant_defaults import plant_parameters
 from shipident.models.ship import Component, Ship
 
 P_RATED, N_RATED, D_P = 17e6, 127.0 / 60.0, 5.2  # a Ship-1-sized plant (roro1.yaml, assumed)
