@@ -1,9 +1,9 @@
-# Twin-waterjet catamaran of seed 000 (Mou, Zou, Zhang). Schema: trialdata/README.md.
+# Twin-waterjet catamaran of seed 000 (Mou, Zou, Zhang). Schema: docs/trial-files.md.
 #
 # Only the end of the paper survived (from Fig. 10 on): the vessel's particulars are NOT in the
 # seed. Every particular below except the engine rpm and the number of jets is an assumption
 # for a representative twin-waterjet catamaran ferry that is consistent with what the text
-# gives; a fit must not depend on these values being exact (seed README).
+# gives; a fit must not depend on these values being exact.
 schema: 1
 name: catamaran
 ship: catamaran
@@ -14,9 +14,11 @@ sources:
     Technology): paper on a mathematical model of manoeuvring motion for a waterjet propelled
     catamaran, in which rotatable propellers are substituted for the waterjets (NSFC grant
     10272085). Only the end (from Fig. 10, Sec. 5.2 Sea Trial Data, 5.3 Analyze and Discussion,
-    6 Conclusions, references) survived; title, venue and year are not in the seed text.
-    Seed file /work/shared/seeds/000_8c7952319df6bebf.txt; the same text is on the Nippon
-    Foundation library site, http://nippon.zaidan.info/seikabutsu/2003/00574/contents/0428.htm
+    6 Conclusions, references) survived; title, venue and year are not in the surviving
+    text. The same text is on the Nippon Foundation library site,
+    http://nippon.zaidan.info/seikabutsu/2003/00574/contents/0428.htm. Cited in this file as
+    'seed 000' with the table (Tables 2-4: sea-trial zig-zag overshoots, turning diameters,
+    stopping trial), section or figure.
   austal: >-
     Austal, "Catamaran Manual, Appendix C: Sea Trial Manoeuvring Data" (reference [2] of seed
     000; not available here). Cited as the origin of the sea-trial data, which is why an
@@ -222,14 +224,14 @@ trials:
     conditions: {rpm: "1500/1500"}
     title: "30 deg zig-zag at engine RPM 1500/1500 (off-design prediction, nothing measured)"
     note: >-
-      Issue 6's off-design case between the two measured zig-zags (1000 and 1940 RPM): the
-      speed dependence of the fitted derivatives decides it. Not in the seed.
+      An off-design case between the two measured zig-zags (1000 and 1940 RPM): the speed
+      dependence of the fitted derivatives decides it. Not in the seed.
   - id: turn30_depth_hT3
     manoeuvre: "turn:30"
     conditions: {rpm: "1940/1940", depth: 4.2}
     title: "30 deg turn in shallow water, h/T = 3 (off-design prediction, nothing measured)"
     note: >-
-      Issue 6's shallow-water case: depth 3 x the assumed draught T_m = 1.4 m. At full speed
+      A shallow-water case: depth 3 x the assumed draught T_m = 1.4 m. At full speed
       the catamaran is supercritical in this depth (depth Froude number above 1), outside the
       shallow-water corrections' range: the prediction carries a note that says so.
   - id: turn30_depth_hT1.5
@@ -342,7 +344,7 @@ fit:
     particulars being exact beyond about one posterior std.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, Y_v_fn1, C_cf, jet_slew_rate, jet_flow_coef,
          jet_eta_rev, m_x, m_y, J_z]
-  targets: {chi2_per_dof: 2, max_abs_z: 3}  # issue 6
+  targets: {chi2_per_dof: 2, max_abs_z: 3}  # the case study's acceptance
   forward: [zigzag30_rpm1940, zigzag30_rpm1000, turn30_rpm1940, turn0_rpm1940_600, stop_rpm1940,
             accel_rpm1940]
   soft: ["turn30_rpm1940:speed_loss_pct", "accel_rpm1940:time_to_speed_s"]

@@ -1,5 +1,5 @@
 # Inland motor cargo vessel MV HERSO 1 (Johann Welker type) of seed 002 (Hargitai,
-# Schweighofer, Simongáti 2019), five retrofit cases. Schema: trialdata/README.md.
+# Schweighofer, Simongáti 2019), five retrofit cases. Schema: docs/trial-files.md.
 # Every trial here is a result of the paper's BME simulator (kind simulation), not a sea
 # trial. Calm, infinitely deep water, no wind, no current, constant draught.
 schema: 1
@@ -10,8 +10,10 @@ sources:
   seed002: >-
     Hargitai, Cs., Schweighofer, J., Simongáti, Gy. (2019), Simulator Demonstrations of
     Different Retrofit Options of a Self-propelled Inland Vessel, Periodica Polytechnica
-    Transportation Engineering 47(2), pp. 111-117, https://doi.org/10.3311/PPtr.10609.
-    Seed file /work/shared/seeds/002_fa17b9f124ba349a.txt
+    Transportation Engineering 47(2), pp. 111-117, https://doi.org/10.3311/PPtr.10609
+    (Budapest University of Technology and Economics, BME). Cited in this file as 'seed 002'
+    with the table (Table 1: particulars; Table 3: 1.5 km straight runs; Table 4: turning
+    circles) or section.
   brix1992: >-
     Brix, J. (1992), Manoeuvring Technical Manual, Seehafen Verlag, Hamburg (the paper's source
     of the rudder force coefficients).

@@ -1,4 +1,4 @@
-# KVLCC2 tanker at full scale (Lpp 320 m). Schema: trialdata/README.md.
+# KVLCC2 tanker at full scale (Lpp 320 m). Schema: docs/trial-files.md.
 # The hydrodynamic parameters (models/ships.py) are the model-scale values of the MMG standard
 # method applied at full scale without scale-effect corrections (an assumption stated there).
 schema: 1
@@ -14,8 +14,9 @@ sources:
     nikpau/mmgdynamics, src/mmgdynamics/calibrated_vessels.py (kvlcc2_full), citing YY2015.
   S4: MarWaltz/TUD_RL, tud_rl/envs/_envs/MMG_KVLCC2.py (copy of the S3 full-scale dict).
   S5: >-
-    unattributed public code file with KVLCC2 full- and model-scale particulars, as listed in
-    ../shared/reference/kvlcc2_mmg_standard.yaml.
+    unattributed public code file with KVLCC2 full- and model-scale particulars (its origin
+    could not be traced; it is cited beside the attributed sources, and alone only where a
+    particular says so).
   SIMMAN2020: >-
     SIMMAN 2020 workshop, "Case 1.2: KVLCC2 Deep water, trajectories",
     http://simman2020.kr/contents/test_case_1.2.php (draught 20.8 m full scale, scale 45.714 to

@@ -1,10 +1,10 @@
 # KVLCC2 tanker, 7 m model (scale 1:45.714) of the MMG standard method paper.
-# Schema: trialdata/README.md. The hydrodynamic parameters of the model are not particulars:
+# Schema: docs/trial-files.md. The hydrodynamic parameters of the model are not particulars:
 # they live in models/ships.py with their sources.
 #
 # The paper's body (tables, figures) was not retrievable here; the particulars below are those
-# that several public codes citing the paper hard-code identically (../shared/reference/
-# kvlcc2_mmg_standard.yaml, sources S1-S6), cross-checked against the SIMMAN 2020 case page.
+# that several public codes citing the paper hard-code identically (the sources S1, S2 and S5
+# below), cross-checked against the SIMMAN 2020 case page.
 # No citable published values of turning or zig-zag results were found, so the trials below
 # carry the standard SIMMAN test conditions only (no measured quantities).
 schema: 1
@@ -21,8 +21,9 @@ sources:
     KVLCC2 L7 particulars and MMG parameters citing YY2015.
   S2: ShipMMG/ShipMMG.jl (Julia), src/data.jl get_KVLCC2_L7_basic_params, commit 17e99f7.
   S5: >-
-    unattributed public code file with KVLCC2 full- and model-scale particulars, as listed in
-    ../shared/reference/kvlcc2_mmg_standard.yaml.
+    unattributed public code file with KVLCC2 full- and model-scale particulars (its origin
+    could not be traced; it is cited beside the attributed sources, and alone only where a
+    particular says so).
   SIMMAN2020: >-
     SIMMAN 2020 workshop, "Case 1.2: KVLCC2 Deep water, trajectories", instructions to
     participants, http://simman2020.kr/contents/test_case_1.2.php (Lpp 7.000 m, scale 45.714,

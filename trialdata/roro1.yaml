@@ -1,4 +1,4 @@
-# RoRo ferry "Ship 1" of seed 001 (Krüger & Haack 2004). Schema: trialdata/README.md.
+# RoRo ferry "Ship 1" of seed 001 (Krüger & Haack 2004). Schema: docs/trial-files.md.
 # Single screw, 2-stroke diesel, controllable-pitch propeller on a combinator curve.
 schema: 1
 name: roro1
@@ -8,8 +8,9 @@ sources:
   seed001: >-
     Krüger, S., Haack, T. (2004), Design of propulsion control systems based on the simulation
     of nautical manoeuvres, 9th Symposium on Practical Design of Ships and Other Floating
-    Structures (PRADS 2004), Lübeck-Travemünde, Germany, Schiffbautechnische Gesellschaft.
-    Seed file /work/shared/seeds/001_7b29706de6517052.txt
+    Structures (PRADS 2004), Lübeck-Travemünde, Germany, Schiffbautechnische Gesellschaft
+    (TU Hamburg-Harburg, Ship Design and Information Technology). Cited in this file as
+    'seed 001' with the table (Table 2: Ship 1 particulars; Table 4: turning circle; Table 5: crash stop) or section.
   imo_msc137: >-
     IMO Resolution MSC.137(76) (2002), Standards for ship manoeuvrability, and MSC/Circ.1053
     (2002), Explanatory notes (35 deg standard turn; stopping criterion on track reach).
@@ -171,7 +172,7 @@ fit:
     residuals are 1.3-1.6 sigma, which is 6.7-8.2 % (data: a 5 % target needs the turn
     reproduced to a third of its stated uncertainty).
   free: [N_r, t_P_astern]
-  targets: {within_pct: 5}  # issue 6
+  targets: {within_pct: 5}  # the case study's acceptance
   forward: [crashstop_csp_on]
   priors:
     t_P_astern: {mean: 0.0, std: 0.15}

@@ -1,4 +1,4 @@
-# RoRo ferry "Ship 2" of seed 001 (Krüger & Haack 2004). Schema: trialdata/README.md.
+# RoRo ferry "Ship 2" of seed 001 (Krüger & Haack 2004). Schema: docs/trial-files.md.
 # Twin screw, 4-stroke diesels, controllable-pitch propellers at constant revolutions.
 schema: 1
 name: roro2
@@ -8,8 +8,9 @@ sources:
   seed001: >-
     Krüger, S., Haack, T. (2004), Design of propulsion control systems based on the simulation
     of nautical manoeuvres, 9th Symposium on Practical Design of Ships and Other Floating
-    Structures (PRADS 2004), Lübeck-Travemünde, Germany, Schiffbautechnische Gesellschaft.
-    Seed file /work/shared/seeds/001_7b29706de6517052.txt
+    Structures (PRADS 2004), Lübeck-Travemünde, Germany, Schiffbautechnische Gesellschaft
+    (TU Hamburg-Harburg, Ship Design and Information Technology). Cited in this file as
+    'seed 001' with the table (Table 3: Ship 2 particulars; Table 4: turning circle; Table 6: crash stop) or section.
   imo_msc137: >-
     IMO Resolution MSC.137(76) (2002), Standards for ship manoeuvrability, and MSC/Circ.1053
     (2002), Explanatory notes (35 deg standard turn; stopping criterion on track reach).
@@ -175,7 +176,7 @@ fit:
     parameter of the stop, the thrust deduction astern, moves reach and time together (model,
     or data: when a ship is 'stopped' is read at sea from a small residual speed).
   free: [N_r, t_P_astern]
-  targets: {within_pct: 5}  # issue 6
+  targets: {within_pct: 5}  # the case study's acceptance
   forward: [crashstop]
   priors:
     t_P_astern: {mean: 0.0, std: 0.15}
