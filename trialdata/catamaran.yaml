@@ -254,94 +254,96 @@ readings:
   - "Sea-trial sigmas (overshoot 2 deg, turning 5 %, stopping 10 %) are assumed measurement uncertainties, the fit's defaults."
 fit:
   note: >-
-    Issue 6 set-up (hull: shipident.models.catamaran.CatamaranHull). Free: the yaw derivatives and their
-    Froude-number dependence, and that of the sway derivative Y_v (the seed's derivatives
-    'amended in term of the speed'; the trials' overshoots fall with rpm at 1940 and after the
-    first overshoot there, and rise at 1000 rpm, which speed-independent derivatives cannot
-    give: tests/test_catamaran.py shows the prior's two zig-zags Froude-similar), the
-    cross-flow coefficient, the nozzle slew rate (assumed 15 deg/s), the jets' flow per rpm
-    (with the approach-speed prior below: the full speed at 1940 rpm is not in the seed), the
-    buckets' astern effectiveness (the stop) and the added masses m_x, m_y, J_z (issue 6 asks
-    for them). Prior widths: the spread of the two sources pooled for the hull prior (Clarke
-    per demihull against the Delft catamaran 372: N'_r -0.070 against -0.014, so 0.8 of the
-    pooled value; N'_v -0.145 against -0.265, 0.35), 0.5 on the cross-flow coefficient and 0.6
-    on the slew rate (both assumptions), 0.5 on the jets' flow per rpm (it balances an assumed
-    resistance at an assumed speed), the parameter files' own elsewhere, 0 +- 2 and 0 +- 20 on
-    the Froude-number coefficients (a twentieth of their range). Every trial is fitted by
-    forward simulation (`forward`): with no shooting states left the fit is a bounded
-    least-squares problem in the parameters (scipy's dogbox, trust-region-reflective where
-    dogbox stops short); the multiple-shooting NLP, with the soft targets, found no feasible
+    Set-up. Hull shipident.models.catamaran.CatamaranHull, its speed dependence in the
+    exponential form NAME exp(fn1 dFn + fn2 dFn^2) (shipident.models.catamaran.SPEED_FORM),
+    which cannot change sign. Free: the yaw derivatives and their Froude-number dependence, and
+    that of the sway derivative Y_v (the seed's derivatives are 'amended in term of the speed';
+    the trials' overshoots fall with rpm at 1940 and after the first overshoot there, and rise
+    at 1000 rpm, which speed-independent derivatives cannot give: tests/test_catamaran.py shows
+    the prior's two zig-zags Froude-similar), the cross-flow coefficient, the nozzle slew rate
+    (assumed 15 deg/s), the jets' flow per rpm (with the approach-speed prior below: the full
+    speed at 1940 rpm is not in the seed), the buckets' astern effectiveness (the stop) and the
+    added masses m_x, m_y, J_z. Prior widths: the spread of the two sources pooled for the hull
+    prior (Clarke per demihull against the Delft catamaran 372: N'_r -0.070 against -0.014, so
+    0.8 of the pooled value; N'_v -0.145 against -0.265, 0.35), 0.5 on the cross-flow
+    coefficient and 0.6 on the slew rate (both assumptions), 0.5 on the jets' flow per rpm (it
+    balances an assumed resistance at an assumed speed), the parameter files' own elsewhere, 0
+    +- 2 and 0 +- 20 on the Froude-number coefficients (a twentieth of their range). Every trial
+    is fitted by forward simulation (`forward`): with no shooting states left the fit is a
+    bounded least-squares problem in the parameters (scipy's dogbox, trust-region-reflective
+    where dogbox stops short); the multiple-shooting NLP with the soft targets has no feasible
     point. The paper's simulated speed loss (40 %, sigma 25 %) and acceleration time (50 s,
     sigma 30 %) are in the fit as soft targets (`soft`).
-    Status 2026-12-17 (session 5), speed dependence in the exponential form
-    (shipident.models.catamaran.SPEED_FORM: NAME exp(fn1 dFn + fn2 dFn^2), which cannot change sign):
-    converges (75 least-squares iterations and one polish step, 67 s), verified; chi2 36.8 on
-    10.6 effective dof = 3.49 per dof against the target of 2 (MISSED); largest |z| 2.87, no
-    residual beyond 3 sigma (met). 1940 rpm overshoots 13, 5, 5, 7, 6 deg measured, 7.3, 9.0,
-    9.3, 9.3, 9.3 fitted; 1000 rpm 11, 17, 17, 18, 16 against 15.5, 15.6, 15.3, 15.2, 15.2;
-    turns 91.7 m (90) and 294 m (288); stop 64.6 m / 14.5 s (54 m / 14 s); speed loss 39.7 %
-    (40, soft) and acceleration 23.6 s (50, soft). Fitted 1940 rpm approach 9.2 m/s (17.9 kn;
-    prior 22 +- 4), 1000 rpm 4.74 m/s; steady r' in the 30 deg turn 0.785 (the 0.8 the paper
-    says a 2.5 L circle needs). Speed factors over the fitted runs' Fn 0.12-0.49 (Fn_ref 0.60):
-    Y_v 0.85-0.96, N_r 0.46-1.10, N_v 1.45-4.9 (the destabilising Munk moment five times its
-    high-speed value at the 1000 rpm zig-zag's speeds: what makes that zig-zag wild and the
-    1940 rpm one tame; large, but of one sign). Two added masses end on their bound 0: m_x
-    (0.2 prior std below its estimate, it barely matters) and J_z (2.6 std below the pooled
-    0.026): the fitted yaw inertia is the rigid body's alone, 0.0114 against the prior's
-    0.0379 (with J_z), which lets the later 1940 rpm swings check sooner; a sign of what the
-    model lacks rather than a measurement of J_z (without the added masses free: chi2 51.3,
-    4.75 per dof, two residuals beyond 3 sigma). Identifiability: N_r, N_r_fn1, N_v and m_y
-    are not determined by the data (prior-held). WHY the target is missed (data against the
-    model's speed law): each zig-zag alone is reproduced. The 1940 rpm zig-zag alone (`--only
-    zigzag30_rpm1940`, 16 s): chi2 1.25 on 3.2, overshoots 12.3 then 6.4 (13, 5, 5, 7, 6), its
-    runs at Fn 0.37-0.52 and N_r's factor rising from 1.26 to 4.65 as the ship slows (N_r_fn2
-    25): the first swing, at the highest speed, has the least yaw damping. The 1000 rpm
-    zig-zag alone: chi2 2.35 on 3.4, 13.6 then 16.4-16.6 (11, 17, 17, 18, 16), at Fn
-    0.19-0.29 with N_r's factor 0.64-0.83. Together they need yaw damping that rises about
-    fourfold as the ship slows from Fn 0.52 to 0.37 and falls about sixfold again by Fn 0.29 (the
-    1940 rpm law extrapolates to 28-74 times at the 1000 rpm speeds): a narrow hump near Fn 0.3-0.37,
-    which exp(fn1 dFn + fn2 dFn^2) with fn2 0 +- 20 cannot make; the joint fit compromises
-    (7.3 then 9.3 deg at 1940 rpm), and the added yaw inertia going to 0 is the part of that
-    compromise the speed law leaves over. With N_r's speed-law priors widened tenfold (fn1 0 +-
-    20, fn2 0 +- 200; a variant file, 3.2 min) the joint fit reaches 25.3 on 9.95 (2.54 per
-    dof, still above 2): fn1 on its bound -20, fn2 -33, a wide hump peaking at Fn 0.30 with
-    N_r 21 times its Fn_ref value there and N_r itself 0.0038 (a tenth of the prior), the
-    later 1940 rpm overshoots still 9.0 deg (5-7): not adopted, a law no hull data support.
-    Whether a semi-displacement hull has such a hump (the
-    hump speed of its resistance is near Fn 0.4-0.5, where running trim changes fastest) or the
-    two zig-zags were run in different conditions cannot be told from the seed.
-    The polynomial form (build_catamaran(speed_form="polynomial"), NAME (1 + fn1 dFn + fn2
-    dFn^2)), ten parameters without the added masses, fits the same data to chi2 24.6 on 9.55
-    (2.58 per dof, largest |z| 2.17), but NOT PHYSICALLY, as the fit's report then says: over
-    the trials' Fn 0.09-0.43 Y_v's factor runs from -1.41 to 0.19 and N_r's from -1.61 to 0.81
-    (both change sign); in session 3's nine-parameter fit N_v's and N_r's factors were
-    -1.54..-0.19 and -3.6..-0.25, both reversed over the whole range. Variants tried in session
-    4 (ten parameters; none physical or none better): N_v_fn2 (chi2 41.0, a worse local
-    minimum); N_v_fn2, Y_r_fn1 (23.2 on 9.33); Y_v_fn2 (27.7); the bucket stroke time and the
-    engine's time constant (23.2 on 9.4; bucket 1.7 +- 0.7 s against the assumed 2.5); X_vr
-    (no change); m_x and J_z in the polynomial form (19.2 on 9.6, 2.0 per dof, m_x and J_z to
-    0 as here); exponential with N_v_fn2 and Y_v_fn2 (3.68 per dof, Y_v's factor 4e-4 at Fn
-    0.09).
-    Leave-one-out (`shipident study loo catamaran`, 4.7 min with another fit running): all 6
-    refits converge; 16 left-out values predicted, 6 beyond 3 sigma (8 with the ten-parameter
-    set): without the 1000 rpm zig-zag its overshoots come out at 2.9-3.6 deg (11-18
-    measured, z 3.4 to 6.9: the speed laws fitted at 1940 rpm speeds extrapolate to a far too
-    stable ship at 1000 rpm); without the differential-thrust turn 1274 +- 309 m (288, z
-    -3.2); within 3 sigma: without the 1940 rpm zig-zag 21.8-22.3 deg (5-13, z -1.3 to -2.8),
-    without the 30 deg turn 142 m (90, z -2.4) and 25 % speed loss (40, z 1.3), without the
-    stop 82.9 m and 18.5 s (z -2.4, -1.1), without the acceleration 23.1 s (50, z 1.8). Each
-    trial type carries parameters the others do not determine.
+
+    Result: converges (75 dogbox iterations, the reduced Newton polish confirms the minimum; 1-2
+    min), verified. chi2 36.8 on 10.6 effective dof = 3.49 per dof: the target of 2 is MISSED;
+    largest |z| 2.87, no residual beyond 3 sigma: met. Overshoots at 1940 rpm 7.3, 9.0, 9.3,
+    9.3, 9.3 deg (measured 13, 5, 5, 7, 6), at 1000 rpm 15.5, 15.6, 15.3, 15.2, 15.2 (11, 17,
+    17, 18, 16); turning diameters 91.7 m (90) and 294 m (288); stop 64.6 m and 14.5 s (54 m, 14
+    s); speed loss 39.7 % (40, soft) and acceleration 23.6 s (50, soft). Approach 9.2 m/s at
+    1940 rpm (17.9 kn; prior 22 +- 4 kn) and 4.74 m/s at 1000 rpm; steady r' in the 30 deg turn
+    0.785 (the 0.8 the paper says a 2.5 L circle needs). Speed factors over the fitted runs' Fn
+    0.12-0.49 (Fn_ref 0.60): Y_v 0.85-0.96, N_r 0.46-1.10, N_v 1.45-4.9 (the destabilising Munk
+    moment five times its high-speed value at the 1000 rpm zig-zag's speeds: what makes that
+    zig-zag wild and the 1940 rpm one tame; large, but of one sign). Two added masses end on
+    their bound 0: m_x (0.2 prior std below its estimate; it barely matters) and J_z (2.6 std
+    below the pooled 0.026). The fitted yaw inertia is then the rigid body's alone, 0.0114
+    against the prior's 0.0379 (with J_z), which lets the later 1940 rpm swings check sooner: a
+    sign of what the model lacks rather than a measurement of J_z (with the added masses held at
+    their priors the fit reaches chi2 51.3, 4.75 per dof, with two residuals beyond 3 sigma).
+    Identifiability: N_r, N_r_fn1, N_v and m_y are not determined by the data (held by their
+    priors).
+
+    Why the chi-square target is missed (data against the model's speed law): each zig-zag alone
+    is reproduced. The 1940 rpm zig-zag alone (`--only zigzag30_rpm1940`): chi2 1.25 on 3.2,
+    overshoots 12.3 then 6.4 deg (13, 5, 5, 7, 6), its runs at Fn 0.37-0.52 and N_r's factor
+    rising from 1.26 to 4.65 as the ship slows (N_r_fn2 25): the first swing, at the highest
+    speed, has the least yaw damping. The 1000 rpm zig-zag alone: chi2 2.35 on 3.4, 13.6 then
+    16.4-16.6 deg (11, 17, 17, 18, 16), at Fn 0.19-0.29 with N_r's factor 0.64-0.83. Together
+    they need yaw damping that rises about fourfold as the ship slows from Fn 0.52 to 0.37 and
+    falls about sixfold again by Fn 0.29 (the 1940 rpm law extrapolates to 28-74 times at the
+    1000 rpm speeds): a narrow hump near Fn 0.3-0.37, which exp(fn1 dFn + fn2 dFn^2) with fn2 0
+    +- 20 cannot make. The joint fit compromises (7.3 then 9.3 deg at 1940 rpm), and the added
+    yaw inertia going to 0 is the part of that compromise the speed law leaves over. With N_r's
+    speed-law priors ten times wider (fn1 0 +- 20, fn2 0 +- 200, in a variant file) the joint
+    fit reaches 25.3 on 9.95 (2.54 per dof, still above 2): fn1 on its bound -20, fn2 -33, a
+    wide hump peaking at Fn 0.30 with N_r 21 times its Fn_ref value there and N_r itself 0.0038
+    (a tenth of the prior), the later 1940 rpm overshoots still 9.0 deg (5-7): a law no hull
+    data support, so this file keeps the narrower priors. Whether a semi-displacement hull has
+    such a hump (the hump speed of its resistance is near Fn 0.4-0.5, where running trim changes
+    fastest) or the two zig-zags were run in different conditions cannot be told from the seed.
+
+    Other forms and free sets. The polynomial form (build_catamaran(speed_form="polynomial"),
+    NAME (1 + fn1 dFn + fn2 dFn^2)) with ten parameters, the added masses not free, fits the
+    same data to chi2 24.6 on 9.55 (2.58 per dof, largest |z| 2.17), but NOT PHYSICALLY, as the
+    fit's report then says: over the trials' Fn 0.09-0.43 Y_v's factor runs from -1.41 to 0.19
+    and N_r's from -1.61 to 0.81 (both change sign). None of these variants of it is both
+    physical and better: N_v_fn2 added (chi2 41.0, a worse local minimum); N_v_fn2 and Y_r_fn1
+    (23.2 on 9.33); Y_v_fn2 (27.7); the bucket stroke time and the engine's time constant (23.2
+    on 9.4; bucket 1.7 +- 0.7 s against the assumed 2.5); X_vr (no change); m_x and J_z (19.2 on
+    9.6, 2.0 per dof, m_x and J_z to 0 as here). The exponential form with N_v_fn2 and Y_v_fn2
+    added reaches 3.68 per dof, with Y_v's factor 4e-4 at Fn 0.09.
+
+    Leave-one-out (`shipident study loo catamaran`, about 5 min): all 6 refits converge; of the
+    16 left-out values, 6 are predicted beyond 3 sigma. Without the 1000 rpm zig-zag its
+    overshoots come out at 2.9-3.6 deg (11-18 measured, z 3.4 to 6.9: the speed laws fitted at
+    1940 rpm speeds extrapolate to a far too stable ship at 1000 rpm); without the
+    differential-thrust turn 1274 +- 309 m (288, z -3.2). Within 3 sigma: without the 1940 rpm
+    zig-zag 21.8-22.3 deg (5-13, z -1.3 to -2.8), without the 30 deg turn 142 m (90, z -2.4) and
+    25 % speed loss (40, z 1.3), without the stop 82.9 m and 18.5 s (z -2.4, -1.1), without the
+    acceleration 23.1 s (50, z 1.8). Each trial type carries parameters the others do not
+    determine.
+
     Particulars +-10 % (`shipident study particulars catamaran --vary Lpp_m,displacement_t`,
-    8.8 min with two other jobs running): all 4 refits converge (displacement -10 %: dogbox
-    stopped at negative curvature, the trust-region-reflective fallback converged; with the
-    ten-parameter set length -10 % did not converge at all). Length -/+10 %: the largest moves
-    are the buckets' astern effectiveness (+10.4 / -12.1 %, 0.91 / 1.07 nominal std) and
-    the jets' flow per rpm (-9.6 / +7.9 %, 0.96 / 0.78 std: it scales with the speed the length sets
-    through the Froude number), every other value within 0.4 std (N_v +17.8 / -12.1 %, 0.40 /
-    0.27 std); displacement -/+10 %: every value within 0.6 std (jet_eta_rev -7.5 / +6.8 %, the jets'
-    flow -2.2 / +2.1 %); m_x and J_z stay on their bound 0 in every variant; chi2 41.4 / 34.7
-    (length), 36.2 / 37.5 (displacement) against 36.8. The fit does not depend on the assumed
-    particulars being exact beyond about one posterior std.
+    about 9 min): all 4 refits converge (at displacement -10 % dogbox stops at negative
+    curvature and the trust-region-reflective fallback converges). Length -/+10 %: the largest
+    moves are the buckets' astern effectiveness (+10.4 / -12.1 %, 0.91 / 1.07 nominal std) and
+    the jets' flow per rpm (-9.6 / +7.9 %, 0.96 / 0.78 std: it scales with the speed the length
+    sets through the Froude number), every other value within 0.4 std (N_v +17.8 / -12.1 %, 0.40
+    / 0.27 std). Displacement -/+10 %: every value within 0.6 std (jet_eta_rev -7.5 / +6.8 %,
+    the jets' flow -2.2 / +2.1 %). m_x and J_z stay on their bound 0 in every variant; chi2 41.4
+    / 34.7 (length), 36.2 / 37.5 (displacement) against 36.8. The fit does not depend on the
+    assumed particulars being exact beyond about one posterior std.
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, Y_v_fn1, C_cf, jet_slew_rate, jet_flow_coef,
          jet_eta_rev, m_x, m_y, J_z]
   targets: {chi2_per_dof: 2, max_abs_z: 3}  # the case study's acceptance

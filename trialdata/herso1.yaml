@@ -327,23 +327,32 @@ readings:
 fit:
   note: >-
     Case-1 calibration of the seed's own simulator results (every HERSO value is kind
-    simulation): run `shipident fit herso1 --case 1 --out fit-herso`; predictions for cases 2-5
-    (`shipident compare herso1 --fit fit-herso`) carry each fitted value over as its ratio to
-    the case-1 prior. Free: the wave-resistance scale (Holtrop outside its C_P range), the
-    cross-flow coefficient, the rudder's flow straightening and slipstream share, and the
-    propeller's thrust factor (the prior reaches only 17.7 km/h against the seed's 22 km/h).
-    Result 2026-12-17 (issue 6 target: every change from case 1 in advance, tactical
-    diameter and straight-run time that the seed shows as larger than 5 % predicted with its
-    sign and within +-50 % of its size): 4 of the 9 scored changes met, MISSED for 5. Met:
-    case 2 advance (seed +36 %, model +20 %) and tactical diameter (+67 %, +34 %: 0.51 of it),
-    case 3 tactical diameter (+14 %, +16 %), case 4 advance (+8.0 %, +7.5 %). Missed: case 5
-    all three (run time +6.8 % against +2.0 %, advance +8.0 % against -0.6 %, tactical
-    diameter +6.2 % against -1.1 %): the pump propeller has no data in the seed, its
-    characteristic is an assumed scenario (data); case 4 tactical diameter (+6.2 % against
-    +10.9 %, 1.76 times): the Jenckel rudders' coefficients are assumptions as well (data); case 2 run time (+17.9 % against +6.3 %, 0.35 of it): the seed's lengthened ship
-    loses 4.8 % of its top speed and 15 % of its mean speed over the 1.5 km, so it
-    accelerates far more slowly than its top speed implies; the model loses 4.6 % and 6.0 %,
-    as its 20 % more mass and its resistance give (what else the seed's simulator changed
+    simulation): `shipident fit herso1 --case 1 --out fit-herso1`. Predictions for cases 2-5
+    (`shipident compare herso1 --fit fit-herso1`, and the report) carry each fitted value over
+    as its ratio to the case-1 prior. Free: the wave-resistance scale (Holtrop outside its C_P
+    range), the cross-flow coefficient, the rudder's flow straightening and slipstream share,
+    and the propeller's thrust factor (the prior reaches only 17.7 km/h against the seed's 22
+    km/h).
+
+    Result: converges in 42 IPOPT iterations (about 10 s), verified; chi2 6.32 on 4.10
+    effective dof (1.54 per dof), largest |z| 1.29, every free parameter determined by the data.
+    C_W_scale 0.77 +- 0.23, c_lat 0.37 +- 0.11, gamma_R 0.41 +- 0.13, k_slip 0.042 +- 0.009,
+    kT_factor 1.86 +- 0.19. Run time 296 s (280), top speed 21.6 km/h (22.15), mean 18.2 km/h
+    (19.29); advance 243 m (250), tactical diameter 223 m (210), turning radius 81.6 m (82),
+    speed loss 58 % (52).
+
+    Target (every change from case 1 in advance, tactical diameter and straight-run time that
+    the seed shows as larger than 5 %, predicted with its sign and within +-50 % of its size): 4
+    of the 9 scored changes met, MISSED for 5. Met: case 2 advance (seed +36 %, model +20 %) and
+    tactical diameter (+67 %, +34 %: 0.51 of it), case 3 tactical diameter (+14 %, +16 %), case
+    4 advance (+8.0 %, +7.5 %). Missed: case 5 all three (run time +6.8 % against +2.0 %,
+    advance +8.0 % against -0.6 %, tactical diameter +6.2 % against -1.1 %): the pump propeller
+    has no data in the seed, and its characteristic is an assumed scenario (data). Case 4
+    tactical diameter (+6.2 % against +10.9 %, 1.76 times): the Jenckel rudders' coefficients
+    are assumptions as well (data). Case 2 run time (+17.9 % against +6.3 %, 0.35 of it): the
+    seed's lengthened ship loses 4.8 % of its top speed and 15 % of its mean speed over the 1.5
+    km, so it accelerates far more slowly than its top speed implies; the model loses 4.6 % and
+    5.9 %, as its 20 % more mass and its resistance give (what else the seed's simulator changed
     for case 2 is not in its text).
   free: [C_W_scale, c_lat, gamma_R, k_slip, kT_factor]
   kinds: [simulation]
