@@ -153,28 +153,31 @@ readings:
   - "Crash-stop approach 20.3 kn is written in the figure captions ('from full ahead (20.3 kn)') and kept as written."
 fit:
   note: >-
-    Issue 6 set-up, as for Ship 1: the sea-trial values of Tables 4 and 6 (tactical diameter,
-    advance, crash-stop track reach and stopping time: 4 values) with 2 free parameters (2
-    degrees of freedom before the priors): N_r for the turn, the thrust deduction astern for
-    the stop (prior 0 +- 0.15, assumed as for Ship 1). The crash stop is fitted by forward
-    simulation (`forward`; the plant's switching logic, see trialdata/roro1.yaml).
-    Result 2026-12-17: converges in 19 iterations (about 5 min: each forward crash stop is
-    about 1 s), verified; chi2 4.5 on 2.45 effective dof; N_r -0.0013 +- 0.0043 (prior
-    -0.0299 +- 0.0100: 2.8 sigma, almost no linear yaw damping, which says the prior turn is
-    too wide for another reason than N_r), t_P_astern 0.35 +- 0.08. Tactical diameter 551 m
-    (+2.6 % of 537), advance 475 m (+6.9 % of 444), track reach 850 m (-4.1 % of 887),
-    stopping time 161 s (-14.5 % of 188): the 5 % target is MISSED for the advance and the
-    time. Fitted model with a crash-stop program: 837 m, 1.5 % shorter (seed 775 / 742 m,
-    4.3 %). Pitch in the turn: outer 77.6 +- 1.7 %, inner 77.3 +- 1.3 % (seed 73 / 82 %).
-    Why the two misses: the advance is the turn's initial response and the tactical diameter
-    its steady part; the trial's advance is short for its diameter (444 / 537 = 0.83, the
-    model 0.86), and one yaw derivative moves both together (model: the parameters that set
-    the first 90 deg apart from the steady turn, the rudder's force at the start and the
-    yaw inertia, are held at their priors to keep 2 degrees of freedom). The stop: the
-    trial's mean speed from the order to rest is 887 m / 188 s = 4.7 m/s, the model's 5.3
-    m/s at about the same reach, so the trial ends with a longer slow tail; the one
-    parameter of the stop, the thrust deduction astern, moves reach and time together (model,
-    or data: when a ship is 'stopped' is read at sea from a small residual speed).
+    Fits the sea-trial values of Tables 4 and 6 (tactical diameter, advance, crash-stop track
+    reach and stopping time: 4 values) with 2 free parameters, so 2 degrees of freedom before
+    the priors, as for Ship 1: N_r for the turn, the thrust deduction astern for the stop (prior
+    0 +- 0.15, assumed as for Ship 1). The crash stop is fitted by forward simulation
+    (`forward`; the plant's switching logic, see trialdata/roro1.yaml).
+
+    Result: converges in 19 IPOPT iterations (about 5 min on an idle machine: each forward crash
+    stop takes about 1 s), verified; chi2 4.5 on 2.45 effective dof; N_r -0.0013 +- 0.0043
+    (prior -0.0299 +- 0.0100: 2.8 sigma away, almost no linear yaw damping, which says the prior
+    turn is too wide for another reason than N_r), t_P_astern 0.35 +- 0.08. Tactical diameter
+    551 m (measured 537, +2.6 %), advance 475 m (444, +6.9 %), track reach 850 m (887, -4.1 %),
+    stopping time 161 s (188, -14.5 %). The fitted model with a crash-stop program stops in 837
+    m, 1.5 % shorter (the seed's simulation: 775 and 742 m, 4.3 %). Pitch in the turn: outer
+    77.6 +- 1.7 %, inner 77.3 +- 1.3 % of design (seed 73 and 82 %).
+
+    Target, every value within 5 %: MISSED for the advance (+6.9 %) and the stopping time (-14.5
+    %). The advance is the turn's initial response and the tactical diameter its steady part;
+    the trial's advance is short for its diameter (444 / 537 = 0.83, the model's 0.86), and one
+    yaw derivative moves both together (model: the parameters that set the first 90 deg apart
+    from the steady turn, the rudder's force at the start and the yaw inertia, are held at their
+    priors to keep 2 degrees of freedom). The stop: the trial's mean speed from the order to
+    rest is 887 m / 188 s = 4.7 m/s, the model's 5.3 m/s at about the same reach, so the trial
+    ends with a longer slow tail; the one parameter of the stop, the thrust deduction astern,
+    moves reach and time together (model, or data: when a ship is 'stopped' is read at sea from
+    a small residual speed).
   free: [N_r, t_P_astern]
   targets: {within_pct: 5}  # the case study's acceptance
   forward: [crashstop]
