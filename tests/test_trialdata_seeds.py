@@ -6,8 +6,8 @@ the unit as written, the right kind (sea trial or the paper's own simulation), a
 converted to the registry unit (`L` = the set's Lpp_m, knots and km/h to m/s).
 
 The seed numbers are hard-coded below, as text exactly as the seed prints them, each block
-naming its seed file and table. Where the seed texts are present (the project's shared seeds folder, ../shared/seeds from the
-repository root) a second test checks that those texts occur, in table order, in the table's
+naming its seed file and table. Where the seed texts are present (the project's shared seeds
+folder, ../shared/seeds from the repository root) a second test checks that those texts occur, in table order, in the table's
 part of the seed file; outside CI the check is skipped when the directory is absent, under
 CI=true a missing directory fails.
 """
