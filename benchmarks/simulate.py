@@ -18,10 +18,9 @@ import time
 import numpy as np
 import pandas as pd
 
-from shipident.metrics import compute_metrics
+from shipident.manoeuvres import compute_metrics, parse_spec
 from shipident.ships import load_ship
 from shipident.simulation import simulate, simulate_many
-from shipident.specs import parse_spec
 
 DEG = math.pi / 180
 

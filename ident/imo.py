@@ -1,5 +1,5 @@
 """IMO Standards for ship manoeuvrability, resolution MSC.137(76) (adopted 4 December 2002),
-as pass/fail checks with a margin on the metrics of `shipident.metrics`.
+as pass/fail checks with a margin on the metrics of `shipident.manoeuvres`.
 
     turning ability     advance <= 4.5 L, tactical diameter <= 5 L (35 deg or max rudder)
     initial turning     10 deg rudder: track <= 2.5 L by the time the heading changed 10 deg
@@ -19,7 +19,7 @@ in metres, angles in degrees, the registry units of the metrics they come from.
 import math
 
 from .errors import UserError
-from .specs import parse_spec
+from .manoeuvres import parse_spec
 
 __all__ = ["applicability", "imo_limits", "imo_criteria", "MIN_LENGTH_M"]
 
@@ -95,7 +95,7 @@ def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False):
     """Check the MSC.137(76) criteria that `metrics_by_spec` allows.
 
     `L` ship length (m), `V` test speed (m/s), `metrics_by_spec` {spec text: metrics dict as
-    `shipident.metrics.compute_metrics` returns it}. Returns one row per criterion and spec, in the
+    `shipident.manoeuvres.compute_metrics` returns it}. Returns one row per criterion and spec, in the
     order of `metrics_by_spec`:
     {criterion, spec, value, unit, limit, margin (= limit - value, in `unit`), passed
     (value <= limit, so a value exactly at the limit passes with margin 0), note, applies}.

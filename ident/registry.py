@@ -42,23 +42,6 @@ _M = [
 
 METRICS = {m.name: m for m in _M}
 
-#: which registry quantities each manoeuvre kind defines
-PRODUCES = {
-    "turn": ("advance_m", "transfer_m", "tactical_diameter_m", "turning_diameter_m",
-             "turning_radius_m", "speed_loss_pct", "drift_angle_deg", "yaw_rate_nd",
-             "lateral_speed_pct", "pitch_ratio_pct"),
-    "zigzag": ("overshoot_deg", "execute_time_s", "initial_turning_track_m", "lateral_speed_pct"),
-    "crashstop": ("track_reach_m", "head_reach_m", "stop_time_s", "zero_pitch_time_s",
-                  "lateral_speed_pct"),
-    "stop": ("track_reach_m", "head_reach_m", "stop_time_s", "zero_pitch_time_s",
-             "lateral_speed_pct"),
-    "straightrun": ("run_time_s", "max_speed_m_s", "mean_speed_m_s", "time_to_speed_s"),
-    "accel": ("time_to_speed_s", "max_speed_m_s"),
-    "williamson": ("advance_m", "transfer_m", "lateral_speed_pct"),
-    "spiral": ("yaw_rate_nd", "drift_angle_deg"),
-}
-
-
 def metric(name):
     """The registry entry for `name`, or UserError listing the known names."""
     try:

@@ -19,13 +19,14 @@ boundaries (`boundary_quantities`).
 """
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
 from .errors import UserError
-from .manoeuvres import DEG
+from .manoeuvres import KINDS
 from .simulation import Integrator, _compile, _Run, prepare, run_setup
 
 # RK4 sub-steps per shooting interval. The Jacobian work is per sub-step whatever M_SUB is;
@@ -36,16 +37,26 @@ M_SUB = 8
 CC_OPT = "-O1"  # gcc flag for the interval functions (one RK4 step per C function)
 TAU_MIN, TAU_MAX = 0.2, 5.0  # phase duration bounds relative to the initial guess
 
-#: quantities the transcription expresses at phase boundaries, per manoeuvre kind
-FITTABLE = {
-    "turn": ("advance_m", "transfer_m", "tactical_diameter_m", "turning_diameter_m",
-             "turning_radius_m", "speed_loss_pct", "drift_angle_deg", "yaw_rate_nd"),
-    "zigzag": ("overshoot_deg", "execute_time_s", "initial_turning_track_m"),
-    "crashstop": ("track_reach_m", "head_reach_m", "stop_time_s"),
-    "stop": ("track_reach_m", "head_reach_m", "stop_time_s"),
-    "straightrun": ("run_time_s", "mean_speed_m_s", "max_speed_m_s"),
-    "accel": ("time_to_speed_s", "max_speed_m_s"),
-}
+
+
+class _Fittable(Mapping):
+    """FITTABLE[kind]: the quantities the transcription expresses at phase boundaries for that
+    manoeuvre kind (`Manoeuvre.fittable`); only the kinds that can be fitted are keys."""
+
+    def __getitem__(self, kind):
+        cls = KINDS.get(kind)
+        if cls is None or not cls.fittable:
+            raise KeyError(kind)
+        return cls.fittable
+
+    def __iter__(self):
+        return (kind for kind, cls in KINDS.items() if cls.fittable)
+
+    def __len__(self):
+        return sum(1 for _ in self)
+
+
+FITTABLE = _Fittable()
 #: the quantities that need the track length as a state
 TRACK = ("initial_turning_track_m", "track_reach_m")
 
@@ -173,9 +184,8 @@ def prepare_trial(ship, trial, p_values, run=None):
         sim = run_setup(setup)
     else:
         setup, sim = run
-    kind = trial.spec.kind
-    if kind not in FITTABLE:
-        raise UserError(f"trial {trial.id}: the {kind} manoeuvre cannot be fitted yet")
+    if not trial.spec.fittable:
+        raise UserError(f"trial {trial.id}: the {trial.spec.kind} manoeuvre cannot be fitted yet")
     times = [0.0] + [t for _, t, _ in sim.events]
     T0 = np.diff(times)
     h = setup.h
@@ -214,57 +224,16 @@ def approach_speed_free(ship, trial):
 
 
 def boundary_quantities(spec, side, ends, cum_t, U0, L, names, track=True):
-    """Registry quantities as functions of the states at the end of each phase.
+    """Registry quantities as functions of the states at the end of each phase: the
+    manoeuvre's own `spec.boundary_quantities` (see `Manoeuvre.boundary_quantities`).
 
     ends[j]: (augmented) state vector at the end of phase j (casadi or numpy); cum_t[j]: the
     time at that end (s); names: the ship's state names; track: whether the track length is
     a last state (else the TRACK quantities are left out). Returns {quantity: expression or
-    list of expressions}, in registry units; the same definitions as shipident.metrics (distances
-    and angles as magnitudes through the known turn side).
+    list of expressions}, in registry units; the same definitions as the manoeuvre's metrics
+    (distances and angles as magnitudes through the known turn side).
     """
-    i = {n: k for k, n in enumerate(names)}
-    sq = ca.sqrt if not isinstance(ends[0], np.ndarray) else np.sqrt
-
-    def speed(x):
-        return sq(x[i["u"]] ** 2 + x[i["v"]] ** 2)
-
-    out = {}
-    kind = spec.kind
-    if kind == "turn":
-        s = side
-        e90, e180, last = ends[0], ends[1], ends[-1]
-        U = speed(last)
-        out["advance_m"] = e90[i["x0"]]
-        out["transfer_m"] = s * e90[i["y0"]]
-        out["tactical_diameter_m"] = s * e180[i["y0"]]
-        out["turning_radius_m"] = U / (s * last[i["r"]])
-        out["turning_diameter_m"] = 2 * U / (s * last[i["r"]])
-        out["speed_loss_pct"] = 100 * (1 - U / U0)
-        atan2 = ca.atan2 if not isinstance(last, np.ndarray) else np.arctan2
-        out["drift_angle_deg"] = s * atan2(-last[i["v"]], last[i["u"]]) / DEG
-        out["yaw_rate_nd"] = s * last[i["r"]] * L / U
-    elif kind == "zigzag":
-        s = 1 if spec.first == "starboard" else -1
-        PSI = spec.psi_deg * DEG
-        # phases: execute_2, overshoot_1, execute_3, overshoot_2, ..., overshoot_n
-        out["execute_time_s"] = [cum_t[2 * k] for k in range(spec.n)]
-        out["overshoot_deg"] = [(s * (-1) ** k * ends[2 * k + 1][i["psi"]] - PSI) / DEG
-                                for k in range(spec.n)]
-        if track:
-            out["initial_turning_track_m"] = ends[0][len(names)]
-    elif kind in ("crashstop", "stop"):
-        out["stop_time_s"] = cum_t[-1]
-        out["head_reach_m"] = ends[-1][i["x0"]]
-        if track:
-            out["track_reach_m"] = ends[-1][len(names)]
-    elif kind == "accel":
-        out["time_to_speed_s"] = cum_t[0]
-        out["max_speed_m_s"] = speed(ends[-1])
-    elif kind == "straightrun":
-        out["run_time_s"] = cum_t[-1]
-        out["mean_speed_m_s"] = spec.distance_m / cum_t[-1]
-        out["max_speed_m_s"] = speed(ends[-1])
-    return out
+    return spec.boundary_quantities(side, ends, cum_t, U0, L, names, track)
 
 
 _BOUNDARY = {}

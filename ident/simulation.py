@@ -20,6 +20,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -29,9 +30,7 @@ import pandas as pd
 from . import phasedriver
 from .conditions import Conditions, conditions_to_json, parse_conditions
 from .errors import ManoeuvreError, UserError
-from .manoeuvres import DEG, accel_protocol, build_protocol
-from .metrics import compute_metrics
-from .specs import ManoeuvreSpec, parse_spec
+from .manoeuvres import DEG, Manoeuvre, parse_spec
 
 #: units of the trajectory's columns (SimulationResult.to_pandas)
 COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
@@ -180,7 +179,7 @@ class SimulationResult:
 
     ship: str
     case: int | None
-    spec: ManoeuvreSpec
+    spec: Manoeuvre
     conditions: Conditions
     steady_approach: bool
     L: float
@@ -479,7 +478,7 @@ class RunSetup:
     """Everything a forward run needs, resolved from the user's spec and conditions."""
 
     ship: object
-    spec: ManoeuvreSpec
+    spec: Manoeuvre
     cond: Conditions
     protocol: object
     x0: np.ndarray
@@ -496,7 +495,7 @@ class RunSetup:
 def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, conditions=None,
             **overrides):
     """Resolve a manoeuvre request into a RunSetup (see `simulate` for the arguments)."""
-    spec = manoeuvre if isinstance(manoeuvre, ManoeuvreSpec) else parse_spec(manoeuvre)
+    spec = manoeuvre if isinstance(manoeuvre, Manoeuvre) else parse_spec(manoeuvre)
     cond = conditions if isinstance(conditions, Conditions) else parse_conditions(conditions)
     direct = {}
     if u0 is not None:
@@ -516,8 +515,7 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
 
     op = ship.operation
     values = op.controls(ship, cond)
-    starts_at_rest = spec.kind in ("straightrun", "accel")
-    if starts_at_rest:
+    if spec.starts_at_rest:
         if not op.throttle_given(values):
             values.update(op.full_ahead(ship))
         steady = True
@@ -549,16 +547,10 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
         if par.unit == "s" and "tau" in par.name and par.value > 0:
             h = min(h, 2.0 * par.value)
 
-    side, notes = None, []
-    if spec.kind == "turn" and spec.delta_deg == 0:
-        side = _probe_turn_side(ship, integ, p, e, u_base, h, U0)
-        notes.append(f"zero-rudder turn: the ship turns to {'starboard' if side > 0 else 'port'}")
-    if spec.kind == "accel":
-        from .metrics import SPEED_FRACTION
-
-        protocol = accel_protocol(spec, t_ref, ship.steady_speed(values, p), SPEED_FRACTION)
-    else:
-        protocol = build_protocol(spec, ship, t_ref, side=side, cond=cond)
+    planning = _Planning(ship, t_ref, cond, lambda: ship.steady_speed(values, p),
+                         lambda: _turn_side(ship, integ, p, e, u_base, h, U0))
+    protocol, notes = spec.plan(planning)
+    notes = list(notes)
     if not steady:
         notes.append("approach not steady: the approach speed and the throttle were both given")
     if cond.depth is not None:
@@ -572,10 +564,8 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
 
 def finish(setup, traj, events):
     """Metrics and the result object of a completed run."""
-    metrics = compute_metrics(setup.spec, traj, setup.ship.L, setup.U0)
-    notes = list(setup.notes)
-    if setup.spec.kind == "turn":
-        notes.extend(_steadiness(traj))
+    metrics = setup.spec.metrics(traj, setup.ship.L, setup.U0)
+    notes = list(setup.notes) + setup.spec.result_notes(traj)
     return SimulationResult(setup.ship.name, setup.ship.case, setup.spec, setup.cond,
                             setup.steady, setup.ship.L, setup.U0, setup.n, metrics, traj,
                             events, notes, setup.ship.operation)
@@ -586,7 +576,7 @@ def simulate(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, co
     """Simulate one standard manoeuvre.
 
     ship: a ship name (`"kvlcc2_l7"`) or a `models.Ship`; manoeuvre: a spec string
-    (`"turn:35"`, `"zigzag:20/20"`) or ManoeuvreSpec; u0: approach speed (m/s); rps: propeller
+    (`"turn:35"`, `"zigzag:20/20"`) or a Manoeuvre; u0: approach speed (m/s); rps: propeller
     revolutions (1/s); rudder_rate: steering rate (deg/s; default the ship's); case: the ship's
     case; conditions: a mapping of contract condition options as written (or a Conditions);
     overrides: model parameter values by name, in the units `shipident params` lists.
@@ -608,8 +598,24 @@ def run_setup(setup):
     return finish(setup, run.frame(), run.events)
 
 
-def _probe_turn_side(ship, integ, p, e, u_base, h, U0):
-    """Direction (+1 starboard, -1 port) in which a zero-rudder turn develops."""
+@dataclass(frozen=True)
+class _Planning:
+    """What a manoeuvre may ask the simulator while its run is laid out (`Manoeuvre.plan`):
+    the ship, the reference time t_ref = L / U0 (s), the conditions, and two probes run only
+    when asked: `final_speed()` (m/s, the steady speed at the run's throttle) and
+    `turn_side()` (+1 starboard, -1 port, None: the ship keeps its heading)."""
+
+    ship: object
+    t_ref: float
+    cond: Conditions
+    final_speed: Callable[[], float]
+    turn_side: Callable[[], int | None]
+
+
+def _turn_side(ship, integ, p, e, u_base, h, U0):
+    """Direction (+1 starboard, -1 port) in which the ship turns from a steady approach with
+    the base controls (rudder midships), or None if it has not turned 1 deg after 8 CHUNK
+    steps."""
     x = ship.initial_state(U0, u_base)
     for _ in range(8):
         X = np.asarray(integ.sweep(x, u_base, p, e, h))
@@ -617,21 +623,7 @@ def _probe_turn_side(ship, integ, p, e, u_base, h, U0):
         psi = x[list(ship.state_names).index("psi")]
         if abs(psi) > 1 * DEG:
             return 1 if psi > 0 else -1
-    raise ManoeuvreError("turn:0: the ship does not turn without rudder (symmetric thrust); "
-                         "a zero-rudder turn needs differential thrust")
-
-
-def _steadiness(traj):
-    """Warn when the turn is not steady over its last half circle (r changes > 1 %)."""
-    r = np.asarray(traj["r"])
-    psi = np.abs(np.asarray(traj["psi"]))
-    i450 = int(np.searchsorted(psi, 450 * DEG)) if psi[-1] > 450 * DEG else None
-    if i450 is None or i450 >= len(r):
-        return []
-    change = abs(r[-1] - r[i450]) / max(abs(r[-1]), 1e-12)
-    if change > 0.01:
-        return [f"turn not steady: yaw rate changed {100 * change:.1f} % between 450 and 540 deg"]
-    return []
+    return None
 
 
 def simulate_many(ship, runs, case=None, processes=None):

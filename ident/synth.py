@@ -8,7 +8,7 @@ import numpy as np
 import yaml
 
 from .errors import UserError
-from .registry import METRICS, PRODUCES
+from .registry import METRICS
 from .simulation import simulate
 from .trials import load_trialset, resolve
 
@@ -47,7 +47,7 @@ def synth_trialset(ship_name, manoeuvres, conditions=None, overrides=None, name=
         for qname, value in res.metrics.items():
             if quantities and qname not in quantities:
                 continue
-            if qname not in PRODUCES[res.spec.kind]:
+            if qname not in res.spec.produces:
                 continue
             unit = _UNITS[METRICS[qname].unit]
             values = value if isinstance(value, list) else [value]

@@ -16,8 +16,8 @@ import yaml
 
 from .conditions import Conditions, conditions_to_json, parse_conditions
 from .errors import TrialDataError, UserError
-from .registry import METRICS, PRODUCES
-from .specs import ManoeuvreSpec, parse_spec
+from .manoeuvres import Manoeuvre, parse_spec
+from .registry import METRICS
 from .units import convert, dimension
 
 KINDS = ("sea_trial", "simulation", "estimate")
@@ -69,7 +69,7 @@ class Quantity:
 class Trial:
     id: str
     manoeuvre: str
-    spec: ManoeuvreSpec
+    spec: Manoeuvre
     conditions: Conditions
     case: int | None
     title: str | None
@@ -400,7 +400,7 @@ class _Validator:
         name = self.require(raw, "quantity", entry)
         if not isinstance(name, str) or name not in METRICS:
             self.fail(entry, "quantity", f"unknown quantity {name!r} (not a registry name)")
-        if name not in PRODUCES[spec.kind]:
+        if name not in spec.produces:
             self.fail(entry, "quantity", f"{name} is not produced by a {spec.kind} manoeuvre")
         metric = METRICS[name]
         entry = f"{entry} ({name})"

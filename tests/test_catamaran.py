@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 from shipident.errors import ManoeuvreError, UserError
+from shipident.manoeuvres import parse_spec
 from shipident.models import empirical as E
 from shipident.models.catamaran import (
     BUCKET_DOWN,
@@ -37,7 +38,6 @@ from shipident.models.catamaran import (
 from shipident.models.ship import ENV
 from shipident.ships import build_ship
 from shipident.simulation import simulate
-from shipident.specs import parse_spec
 from shipident.trials import load_trialset
 
 DEG = math.pi / 180

@@ -1,4 +1,4 @@
-"""Metric definitions of shipident.metrics on hand-made trajectories with known answers.
+"""Metric definitions of the manoeuvres (shipident.manoeuvres) on hand-made trajectories with known answers.
 
 Each trajectory is built analytically (positions, heading and velocities from closed forms), so
 the expected metric is known independently of the code under test; where the closed form has
@@ -18,17 +18,18 @@ from hypothesis import strategies as st
 from scipy.integrate import cumulative_trapezoid, quad
 from scipy.optimize import brentq
 
-from shipident.metrics import (
+from shipident.manoeuvres import (
+    KINDS,
     compute_metrics,
     crossing_time,
     fit_circle,
     geometric_turning_radius,
+    parse_spec,
     pitch_columns,
     track_length,
     value_at,
 )
-from shipident.registry import METRICS, PRODUCES
-from shipident.specs import parse_spec
+from shipident.registry import METRICS
 
 L = 100.0
 DEG = math.pi / 180.0
@@ -50,7 +51,8 @@ def grid(t_end, dt, extra=()):
 def check_registry(kind, m):
     """The registry rules every result obeys: registry names the kind produces, finite floats,
     lists as lists of floats, never None or NaN."""
-    assert set(m) <= set(PRODUCES[kind]), set(m) - set(PRODUCES[kind])
+    produces = KINDS[kind].produces
+    assert set(m) <= set(produces), set(m) - set(produces)
     for name, value in m.items():
         if METRICS[name].is_list:
             assert isinstance(value, list) and value

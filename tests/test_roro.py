@@ -149,7 +149,7 @@ def test_steady_approach_below_full_ahead_and_full_ahead_start_above(ships):
 
 
 def test_stop_sequences_map_to_levers(ships):
-    from shipident.specs import parse_spec
+    from shipident.manoeuvres import parse_spec
 
     ship = ships["roro2"]
     cond = parse_conditions({})

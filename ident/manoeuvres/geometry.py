@@ -1,0 +1,233 @@
+"""Measuring a trajectory: the crossings, interpolations, path lengths and circle fits that
+the manoeuvres' metrics (`Manoeuvre.measure`) are made of. Pure numpy, no model code: the
+simulator produces the trajectory, the manoeuvres only measure it, with the names and units of
+the metric registry (`shipident.registry`, ../shared/CONTRACT.md).
+
+The trajectory (`traj`, a pandas DataFrame, time-ordered rows):
+
+    t        s     0 at the first rudder/engine order (rows before 0, if any, are the approach)
+    u, v     m/s   ship axes at midship, v to starboard
+    r        rad/s positive turning to starboard
+    x0, y0   m     earth axes, x0 along the initial heading, y0 to starboard
+    psi      rad   heading from the initial heading, + to starboard, unwrapped
+    delta    rad   rudder angle
+    U        m/s   speed through water
+    pitch_pct or pitch_pct_1, pitch_pct_2, ...   % of design pitch, per shaft (optional)
+    event    str   name of the event the simulator located exactly at this row, else ""
+
+Every crossing ("when psi first reaches 90 deg", "when u first crosses zero") is a linear
+interpolation in the crossing variable between the two rows that bracket it. The simulator puts
+a row exactly at each event it locates, where that interpolation is exact; on a plain dense
+trajectory it is accurate to O(dt^2).
+
+A metric that the trajectory does not let us define is absent from the result, never None or
+NaN (a turn that never reaches 180 deg has no tactical diameter).
+"""
+
+
+import numpy as np
+
+__all__ = ["Traj", "crossing_time", "value_at", "track_length", "fit_circle", "pitch_columns",
+           "lateral_speed", "SPEED_FRACTION"]
+
+#: fraction of the final (or maximum) speed that defines time_to_speed_s
+SPEED_FRACTION = 0.95
+
+
+# --------------------------------------------------------------------------- helpers
+
+def _bracket(t, y, level, direction=0, after=None):
+    """(time, i, frac) of the first crossing of `level` by `y`, or None.
+
+    Only crossings strictly after `after` count (None: anywhere in the series). The series is
+    cut at `after` by inserting the interpolated value there, so a bracket that straddles
+    `after` is still found. `i` and `frac` refer to the cut series and are only meaningful
+    inside this module.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.shape != y.shape or t.ndim != 1:
+        raise ValueError("t and y must be 1-D arrays of the same length")
+    if after is not None:
+        if t.size == 0 or after > t[-1]:
+            return None
+        if after > t[0]:
+            keep = t > after
+            y_after = value_at(t, y, after)
+            t = np.concatenate(([after], t[keep]))
+            y = np.concatenate(([y_after], y[keep]))
+    if t.size < 2:
+        return None
+    d = y - level
+    lo, hi = d[:-1], d[1:]
+    # A row exactly at the level (an event row) ends the bracket that reaches it; a series
+    # that merely starts at the level has not crossed it.
+    up = (lo < 0) & (hi >= 0)
+    down = (lo > 0) & (hi <= 0)
+    if direction > 0:
+        hit = up
+    elif direction < 0:
+        hit = down
+    else:
+        hit = up | down
+    idx = np.flatnonzero(hit)
+    if idx.size == 0:
+        return None
+    i = int(idx[0])
+    frac = float(-lo[i] / (hi[i] - lo[i]))
+    return float(t[i] + frac * (t[i + 1] - t[i])), i, frac
+
+
+def crossing_time(t, y, level, direction=0, after=None):
+    """First time (s, the unit of `t`) at which `y` crosses `level`, or None if it never does.
+
+    Linear interpolation between the two rows that bracket the crossing, so a row placed
+    exactly on the level gives that row's time exactly. `direction`: +1 upward only, -1
+    downward only, 0 either. Reaching the level counts as crossing it (a series that touches
+    the level and turns back has reached it); a series that starts on the level has not
+    crossed it until it leaves and comes back. `after` (same unit as `t`): only crossings
+    strictly later than this time count. `t` must be non-decreasing; `y` and `level` share
+    any unit.
+    """
+    hit = _bracket(t, y, level, direction, after)
+    return None if hit is None else hit[0]
+
+
+def value_at(t, y, t_star):
+    """`y` linearly interpolated at time `t_star` (units of `y`; `t`, `t_star` in s).
+
+    `t` must be non-decreasing; at a repeated time (a row duplicated at a phase boundary) the
+    first of the rows is used. Raises ValueError if `t_star` lies outside [t[0], t[-1]].
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.size == 0 or not (t[0] <= t_star <= t[-1]):
+        raise ValueError(f"t_star={t_star!r} is outside the time range of the trajectory")
+    i = int(np.searchsorted(t, t_star, side="left"))
+    if t[i] == t_star:
+        return float(y[i])
+    t_lo, t_hi = t[i - 1], t[i]
+    return float(y[i - 1] + (t_star - t_lo) / (t_hi - t_lo) * (y[i] - y[i - 1]))
+
+
+def track_length(x0, y0):
+    """Cumulative path length (m) along the positions x0, y0 (m): 0 at the first row.
+
+    The length of the polygon through the rows, which is the trapezoid rule for the
+    integral of sqrt(x0'^2 + y0'^2) dt to second order in the step; on a circle of radius R
+    the relative error is (ds/R)^2 / 24 for a step ds along the track.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    y0 = np.asarray(y0, dtype=float)
+    steps = np.hypot(np.diff(x0), np.diff(y0))
+    return np.concatenate(([0.0], np.cumsum(steps)))
+
+
+def fit_circle(x, y):
+    """Least-squares circle through points x, y (m): (xc, yc, radius), radius = mean distance
+    of the points from the centre (m).
+
+    The algebraic (Kasa) fit: solve x^2 + y^2 = 2 a x + 2 b y + c for the centre (a, b). It is
+    exact for points on a circle and needs at least three points not on a line.
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if x.size < 3:
+        raise ValueError("a circle fit needs at least three points")
+    # Centre the data first: the normal equations are then well conditioned even far from
+    # the origin.
+    mx, my = x.mean(), y.mean()
+    xs, ys = x - mx, y - my
+    A = np.column_stack((2.0 * xs, 2.0 * ys, np.ones_like(xs)))
+    (a, b, _), *_ = np.linalg.lstsq(A, xs * xs + ys * ys, rcond=None)
+    xc, yc = a + mx, b + my
+    return float(xc), float(yc), float(np.mean(np.hypot(x - xc, y - yc)))
+
+
+def _col(traj, name):
+    """Column `name` of a trajectory (a DataFrame or a mapping of arrays) as float array."""
+    return np.asarray(traj[name], dtype=float)
+
+
+def _names(traj):
+    return traj.columns if hasattr(traj, "columns") else traj.keys()
+
+
+def pitch_columns(traj):
+    """Names of the per-shaft pitch columns (% of design pitch), port first: `pitch_pct` for a
+    single shaft, or `pitch_pct_1`, `pitch_pct_2`, ... sorted by shaft number."""
+    cols = [c for c in _names(traj) if isinstance(c, str) and c.startswith("pitch_pct")]
+    single = [c for c in cols if c == "pitch_pct"]
+    numbered = []
+    for c in cols:
+        suffix = c[len("pitch_pct_"):] if c.startswith("pitch_pct_") else ""
+        if suffix.isdigit():
+            numbered.append((int(suffix), c))
+    return single + [c for _, c in sorted(numbered)]
+
+
+# --------------------------------------------------------------------------- a trajectory
+
+class Traj:
+    """A trajectory as the manoeuvres measure it: column access and the pieces every
+    manoeuvre uses, measured from t = 0 (`t_start`; approach rows before it are ignored).
+
+    Parameters
+    ----------
+    traj : pandas.DataFrame or mapping of arrays
+        Time-ordered rows with the columns listed in this module's docstring.
+
+    Raises
+    ------
+    ValueError
+        If the rows are not in time order.
+    """
+
+    def __init__(self, traj):
+        self.df = traj
+        self.t = _col(traj, "t")
+        if self.t.size and np.any(np.diff(self.t) < 0):
+            raise ValueError("trajectory rows must be in time order")
+        # Metrics count from the first order at t = 0; any approach rows before it are
+        # ignored by starting every search there.
+        self.t_start = max(float(self.t[0]), 0.0) if self.t.size else 0.0
+        self._track = None
+        self._cols = {}
+
+    def col(self, name):
+        if name not in self._cols:  # pandas column access is slow; each column is read often
+            self._cols[name] = _col(self.df, name)
+        return self._cols[name]
+
+    def has(self, name):
+        return name in _names(self.df)
+
+    def cross(self, y, level, direction=0, after=None):
+        return crossing_time(self.t, y, level, direction,
+                             self.t_start if after is None else after)
+
+    def at(self, name, t_star):
+        return value_at(self.t, self.col(name), t_star)
+
+    def track_to(self, t_star):
+        """Path length (m) from t = 0 to t_star."""
+        if self._track is None:
+            self._track = track_length(self.col("x0"), self.col("y0"))
+        return (value_at(self.t, self._track, t_star)
+                - value_at(self.t, self._track, self.t_start))
+
+    def reach_time(self, y, level):
+        """First time y reaches `level` from below, t = 0 if it is there already."""
+        if value_at(self.t, y, self.t_start) >= level:
+            return self.t_start
+        return self.cross(y, level, +1)
+
+
+def lateral_speed(tr: Traj, U0: float) -> dict:
+    """{"lateral_speed_pct": 100 max |v| / U0} over the run from t = 0 (U0 in m/s), or {}
+    without a lateral speed column or approach speed."""
+    if U0 > 0 and tr.has("v"):
+        v = tr.col("v")[tr.t >= tr.t_start]
+        if v.size:
+            return {"lateral_speed_pct": 100.0 * float(np.max(np.abs(v))) / U0}
+    return {}
