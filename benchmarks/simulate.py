@@ -121,11 +121,13 @@ def main(argv=None):
               "manoeuvres": [], "causes": CAUSES}
     for spec in ("turn:35", "zigzag:20/20"):
         simulate(ship, spec, u0=u0, rps=n)  # warm-up: builds and caches the integrator
-        t_ours, res = _median_time(lambda: simulate(ship, spec, u0=u0, rps=n), args.repeat)
+        t_ours, res = _median_time(lambda spec=spec: simulate(ship, spec, u0=u0, rps=n),
+                                   args.repeat)
         t_end = float(res.trajectory["t"].iloc[-1])
         try:
             t_peer, traj = _median_time(
-                lambda: _shipmmg_run(ship, spec, u0, n, rate, t_end, 0.05), args.repeat)
+                lambda spec=spec, t_end=t_end: _shipmmg_run(ship, spec, u0, n, rate, t_end, 0.05),
+                args.repeat)
             peer = compute_metrics(parse_spec(spec), traj, ship.L, u0)
         except ImportError:
             t_peer, peer = None, {}
@@ -149,9 +151,11 @@ def main(argv=None):
     runs = [{"manoeuvre": f"turn:{a:.3f}", "u0": s} for a in angles for s in speeds][: args.batch]
     simulate_many(ship, runs[:4])  # warm-up
     t_batch, df = _median_time(lambda: simulate_many(ship, runs), 1)
-    report["batch"] = {"runs": len(runs), "wall_s": t_batch, "ms_per_manoeuvre": 1e3 * t_batch / len(runs),
+    report["batch"] = {"runs": len(runs), "wall_s": t_batch,
+                       "ms_per_manoeuvre": 1e3 * t_batch / len(runs),
                        "failed": int((df["error"] != "").sum())}
-    t_loop, _ = _median_time(lambda: [simulate(ship, r["manoeuvre"], u0=r["u0"]) for r in runs[:50]], 1)
+    t_loop, _ = _median_time(
+        lambda: [simulate(ship, r["manoeuvre"], u0=r["u0"]) for r in runs[:50]], 1)
     report["batch"]["single_loop_ms_per_manoeuvre"] = 1e3 * t_loop / 50
 
     if args.json:
@@ -162,14 +166,16 @@ def main(argv=None):
     for m in report["manoeuvres"]:
         peer = f"{m['shipmmg_s'] * 1e3:9.1f} ms" if m["shipmmg_s"] else "   (shipmmg not installed)"
         sp = f"{m['speedup']:.1f}x" if m["speedup"] else "-"
-        print(f"{m['spec']:14s} shipident {m['shipident_s'] * 1e3:8.1f} ms   shipmmg {peer}   speed-up {sp}")
+        print(f"{m['spec']:14s} shipident {m['shipident_s'] * 1e3:8.1f} ms   shipmmg {peer}   "
+              f"speed-up {sp}")
         for name, d in m["metrics"].items():
             flag = "  > 1 %" if d["max_rel_diff"] and d["max_rel_diff"] > 0.01 else ""
             print(f"    {name:24s} shipident {d['shipident']}  shipmmg {d['shipmmg']}  "
                   f"max rel diff {d['max_rel_diff']:.3%}{flag}")
     b = report["batch"]
-    print(f"batch of {b['runs']} turning circles: {b['wall_s']:.2f} s, {b['ms_per_manoeuvre']:.3f} ms "
-          f"per manoeuvre (one at a time: {b['single_loop_ms_per_manoeuvre']:.2f} ms), {b['failed']} failed")
+    print(f"batch of {b['runs']} turning circles: {b['wall_s']:.2f} s, "
+          f"{b['ms_per_manoeuvre']:.3f} ms per manoeuvre (one at a time: "
+          f"{b['single_loop_ms_per_manoeuvre']:.2f} ms), {b['failed']} failed")
     print("causes of differences above 1 %:")
     for c in CAUSES:
         print(f"  - {c}")

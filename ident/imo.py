@@ -95,8 +95,8 @@ def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False):
     """Check the MSC.137(76) criteria that `metrics_by_spec` allows.
 
     `L` ship length (m), `V` test speed (m/s), `metrics_by_spec` {spec text: metrics dict as
-    `shipident.manoeuvres.compute_metrics` returns it}. Returns one row per criterion and spec, in the
-    order of `metrics_by_spec`:
+    `shipident.manoeuvres.compute_metrics` returns it}. Returns one row per criterion and spec,
+    in the order of `metrics_by_spec`:
     {criterion, spec, value, unit, limit, margin (= limit - value, in `unit`), passed
     (value <= limit, so a value exactly at the limit passes with margin 0), note, applies}.
 

@@ -47,7 +47,8 @@ def metric(name):
     try:
         return METRICS[name]
     except (KeyError, TypeError):
-        raise UserError(f"unknown quantity {name!r}; registry names: {', '.join(METRICS)}") from None
+        raise UserError(f"unknown quantity {name!r}; registry names: "
+                        f"{', '.join(METRICS)}") from None
 
 
 #: Default standard uncertainty of a reported value when its trial file gives none:

@@ -155,7 +155,8 @@ def load_trialset(name_or_path):
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise TrialDataError(path, None, None, f"cannot be read ({exc.__class__.__name__})") from None
+        raise TrialDataError(path, None, None,
+                             f"cannot be read ({exc.__class__.__name__})") from None
     return parse_trialset(text, path)
 
 
@@ -229,9 +230,11 @@ class _Validator:
             if req not in particulars:
                 self.fail("particulars", req, "is required")
         if "displacement_t" not in particulars and "volume_m3" not in particulars:
-            self.fail("particulars", "displacement_t", "one of displacement_t or volume_m3 is required")
+            self.fail("particulars", "displacement_t",
+                      "one of displacement_t or volume_m3 is required")
         length_unit = doc.get("length_unit", "Lpp_m")
-        if not isinstance(length_unit, str) or length_unit not in particulars or not isinstance(particulars[length_unit].value, float):
+        if (not isinstance(length_unit, str) or length_unit not in particulars
+                or not isinstance(particulars[length_unit].value, float)):
             self.fail("top level", "length_unit", f"{length_unit!r} is not a numeric particular")
         cases = self.cases(doc.get("cases"), particulars)
         readings = doc.get("readings") or []
@@ -305,7 +308,8 @@ class _Validator:
         raw = self.mapping(raw, entry, fld)
         unknown = set(raw) - {"value", "source", "assumed", "note"}
         if unknown:
-            self.fail(entry, fld, f"unknown keys {sorted(map(str, unknown))} (value, source, assumed, note)")
+            self.fail(entry, fld, f"unknown keys {sorted(map(str, unknown))} "
+                                  "(value, source, assumed, note)")
         if "value" not in raw or raw["value"] is None:
             self.fail(entry, f"{fld}.value", "is required")
         value = raw["value"]
@@ -344,7 +348,8 @@ class _Validator:
             parsed = {}
             for name, ch in changes.items():
                 if str(name) not in particulars:
-                    self.fail(entry, f"changes.{name}", "changes a particular the ship does not have")
+                    self.fail(entry, f"changes.{name}",
+                              "changes a particular the ship does not have")
                 parsed[str(name)] = self.particular(ch, entry, f"changes.{name}")
             retrofit = val.get("retrofit") or []
             if not isinstance(retrofit, list) or not all(isinstance(r, str) for r in retrofit):
@@ -374,7 +379,8 @@ class _Validator:
         case = raw.get("case")
         if ts.cases:
             if isinstance(case, bool) or not isinstance(case, int) or case not in ts.cases:
-                self.fail(entry, "case", f"must be one of the set's cases {sorted(ts.cases)}, got {case!r}")
+                self.fail(entry, "case",
+                          f"must be one of the set's cases {sorted(ts.cases)}, got {case!r}")
         elif case is not None:
             self.fail(entry, "case", "the set has no cases")
         title = self.text(raw.get("title"), entry, "title", required=False)
@@ -410,7 +416,8 @@ class _Validator:
         except UserError:
             self.fail(entry, "unit", f"unknown unit {unit!r}")
         if dim != _REGISTRY_DIMENSION[metric.unit]:
-            self.fail(entry, "unit", f"{unit!r} is not a unit of {name} (registry unit {metric.unit})")
+            self.fail(entry, "unit",
+                      f"{unit!r} is not a unit of {name} (registry unit {metric.unit})")
         kind = self.require(raw, "kind", entry)
         if kind not in KINDS:
             self.fail(entry, "kind", f"must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -429,7 +436,8 @@ class _Validator:
         else:
             if metric.is_list:
                 if isinstance(index, bool) or not isinstance(index, int) or index < 1:
-                    self.fail(entry, "index", f"{name} is a list quantity: a 1-based index is required")
+                    self.fail(entry, "index",
+                              f"{name} is a list quantity: a 1-based index is required")
             elif index is not None:
                 self.fail(entry, "index", f"{name} is not a list quantity")
             pairs = [(index, value)]
@@ -454,7 +462,8 @@ class _Validator:
             v = self.number(written, entry, fld)
             target = convert(v, unit, metric.unit, length)
             if not lo <= target <= hi:
-                self.fail(entry, fld, f"{v:g} {unit} is outside the range [{lo:g}, {hi:g}] {metric.unit}")
+                self.fail(entry, fld, f"{v:g} {unit} is outside the range "
+                                      f"[{lo:g}, {hi:g}] {metric.unit}")
             if sigma_raw is not None:
                 sigma = abs(convert(sigma_raw, unit, metric.unit, length))
             elif sigma_pct is not None:

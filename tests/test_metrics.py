@@ -1,4 +1,5 @@
-"""Metric definitions of the manoeuvres (shipident.manoeuvres) on hand-made trajectories with known answers.
+"""Metric definitions of the manoeuvres (shipident.manoeuvres) on hand-made trajectories with
+known answers.
 
 Each trajectory is built analytically (positions, heading and velocities from closed forms), so
 the expected metric is known independently of the code under test; where the closed form has
@@ -188,7 +189,9 @@ def turn_traj(beta_s, t_end=700.0, dt=0.5, extra=(), mirror=False, pitch=True):
 
 def heading_time(beta_s, psi_target):
     """Time (s) at which the constructed heading reaches psi_target, by a root finder."""
-    f = lambda t: arc(t - T1) / R + beta_s * (1 - math.exp(-(t - T1) / TAU_B)) - psi_target
+    def f(t):
+        return arc(t - T1) / R + beta_s * (1 - math.exp(-(t - T1) / TAU_B)) - psi_target
+
     return brentq(f, T1, 2000.0, xtol=1e-13)
 
 
@@ -196,7 +199,8 @@ def expected_turn(beta_s):
     t90, t180 = heading_time(beta_s, math.pi / 2), heading_time(beta_s, math.pi)
     chi90, chi180 = arc(t90 - T1) / R, arc(t180 - T1) / R
     return dict(t90=t90, t180=t180, advance_m=D + R * math.sin(chi90),
-                transfer_m=R * (1 - math.cos(chi90)), tactical_diameter_m=R * (1 - math.cos(chi180)))
+                transfer_m=R * (1 - math.cos(chi90)),
+                tactical_diameter_m=R * (1 - math.cos(chi180)))
 
 
 def test_turn_without_drift_closed_form():

@@ -75,7 +75,8 @@ class Stop(Stopping):
     def parse(cls, text):
         rest = cls.arguments(text)
         if not rest:
-            raise UserError(f"manoeuvre {text!r}: stop needs a sequence, e.g. stop:idle,reverse@1600")
+            raise UserError(f"manoeuvre {text!r}: stop needs a sequence, "
+                            "e.g. stop:idle,reverse@1600")
         seq = []
         for step in rest.split(","):
             order, _, val = step.strip().partition("@")
