@@ -18,7 +18,7 @@ them and parses a spec string into one.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import casadi as ca
@@ -48,11 +48,10 @@ class Protocol:
     """A manoeuvre as a phase chain. `start` is "approach" (steady straight run at u0) or
     "rest" (u = 0). `side` is +1 for a manoeuvre whose first turn is to starboard, -1 to port."""
 
-    spec: object
-    phases: tuple
+    spec: Manoeuvre
+    phases: tuple[Phase, ...]
     start: str = "approach"
     side: int = 1
-    notes: tuple = field(default_factory=tuple)
 
 
 def limit(t_ref: float, factor: float) -> float:
