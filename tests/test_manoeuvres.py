@@ -106,6 +106,17 @@ def test_protocol_phases_end_in_events(kind, text):
         assert math.isfinite(phase.event.level) and phase.max_time > 0
 
 
+def test_williamson_ends_on_the_reciprocal_course():
+    res = simulate("kvlcc2_l7", "williamson")
+    assert [e[0] for e in res.events] == ["psi_60", "psi_-160", "reciprocal"]
+    tr = res.trajectory
+    assert tr["psi"].iloc[-1] == pytest.approx(-math.pi, abs=1e-6)
+    # the rudder orders: 35 deg to starboard, then to port, then midships
+    assert [ph.orders["delta_cmd"] / DEG for ph in prepare("kvlcc2_l7", "williamson")
+            .protocol.phases] == pytest.approx([35.0, -35.0, 0.0])
+    assert {"advance_m", "transfer_m", "lateral_speed_pct"} == set(res.metrics)
+
+
 def test_spiral_is_not_implemented_yet():
     with pytest.raises(UserError, match="spiral: the spiral manoeuvre is not implemented yet"):
         prepare("catamaran", "spiral")

@@ -1,10 +1,7 @@
 """The Williamson turn, `williamson[:DELTA]` (man-overboard recovery): rudder hard over to
-DELTA deg (default 35), at 60 deg heading change hard over to the other side, then midships to
-steady on the reciprocal course.
-
-As implemented here the last phase waits for the yaw rate to rise through zero with the rudder
-midships, which no ship does: the manoeuvre fails for every ship (recorded so in the
-regression table).
+DELTA deg (default 35) to starboard; at 60 deg of heading change hard over to the other side;
+20 deg short of the reciprocal course (-160 deg) rudder midships, and the ship swings on to the
+reciprocal course (-180 deg), where the run ends.
 """
 
 import math
@@ -40,8 +37,8 @@ class Williamson(Manoeuvre):
                   limit(t_ref, 60)),
             Phase("rudder to the other side", {"delta_cmd": -d},
                   Event("psi_-160", "psi", -160 * DEG, -1), limit(t_ref, 150)),
-            Phase("rudder midships", {"delta_cmd": 0.0}, Event("steadied", "r", 0.0, 1),
-                  limit(t_ref, 60)),
+            Phase("rudder midships", {"delta_cmd": 0.0},
+                  Event("reciprocal", "psi", -180 * DEG, -1), limit(t_ref, 60)),
         )
         return Protocol(self, phases, "approach", 1)
 
