@@ -30,7 +30,7 @@ import pandas as pd
 from . import phasedriver
 from .conditions import Conditions, conditions_to_json, parse_conditions
 from .errors import ManoeuvreError, UserError
-from .manoeuvres import DEG, Manoeuvre, parse_spec
+from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
 
 #: units of the trajectory's columns (SimulationResult.to_pandas)
 COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
@@ -480,7 +480,7 @@ class RunSetup:
     ship: object
     spec: Manoeuvre
     cond: Conditions
-    protocol: object
+    protocol: Protocol
     x0: np.ndarray
     u_base: np.ndarray
     p: np.ndarray
