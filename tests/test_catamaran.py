@@ -22,6 +22,7 @@ import pytest
 from shipident.conditions import parse_conditions
 from shipident.errors import ManoeuvreError, UserError
 from shipident.fit import speed_dependence
+from shipident.manoeuvres import parse_spec
 from shipident.models import empirical as E
 from shipident.models import ships
 from shipident.models.catamaran import (
@@ -41,7 +42,6 @@ from shipident.models.catamaran import (
 from shipident.models.ship import ENV
 from shipident.ships import build_ship
 from shipident.simulation import simulate
-from shipident.specs import parse_spec
 from shipident.trials import load_trialset
 
 DEG = math.pi / 180
@@ -510,9 +510,9 @@ def test_cross_flow_integrals():
 
 
 def test_hoerner_coefficient():
-    """Hoerner's curve (shipident.models.empirical.HOERNER_CURVE): about 2 for a deep thin section,
-    0.83 for the demihull's B/(2T) = 1.0, falling towards 0.56 for a wide flat one; interpolation
-    hits the table points."""
+    """Hoerner's curve (shipident.models.empirical.HOERNER_CURVE): about 2 for a deep thin
+    section, 0.83 for the demihull's B/(2T) = 1.0, falling towards 0.56 for a wide flat one;
+    interpolation hits the table points."""
     assert E.hoerner_cross_flow_cd(0.01, 1.0) == pytest.approx(1.9661)
     # between the table points (0.988, 0.8284) and (1.3081, 0.7599)
     assert E.hoerner_cross_flow_cd(2.8, 1.4) == pytest.approx(

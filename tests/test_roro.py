@@ -13,6 +13,7 @@ from scipy.integrate import quad
 from shipident.conditions import parse_conditions
 from shipident.errors import UserError
 from shipident.fit import fit
+from shipident.manoeuvres import parse_spec
 from shipident.models.roro import (
     BUILDERS,
     KNOT,
@@ -23,7 +24,6 @@ from shipident.models.roro import (
 )
 from shipident.ships import build_ship
 from shipident.simulation import prepare, simulate
-from shipident.specs import parse_spec
 from shipident.trials import load_trialset
 
 _SIMS = {}
