@@ -4,7 +4,8 @@ non-interactive Agg backend (no screen on the machines this runs on)."""
 import math
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib.pyplot with the Agg backend (imported on first use: start-up cost)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -17,7 +18,7 @@ def plot_simulation(result, path=None, measured=None):
     """Track (earth axes, in ship lengths) and time histories of heading, rudder, speed and yaw
     rate of a SimulationResult. `measured` is an optional list of (quantity, value) to annotate.
     Saves a PNG to `path` if given; returns the figure."""
-    plt = _pyplot()
+    plt = pyplot()
     df = result.trajectory
     L = result.L
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))

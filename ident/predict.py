@@ -15,17 +15,21 @@ from .simulation import simulate
 FD_STEP = 1e-3  # central-difference step, in units of each parameter's posterior std
 
 
-def load_fit(fit_dir):
-    """The fit.json record of a fit directory (UserError if absent, unreadable or failed)."""
+def load_fit(fit_dir, require_success=True):
+    """The fit.json record of a fit directory (UserError if absent, unreadable or failed;
+    with require_success=False a fit whose solver did not succeed is returned, for its
+    report)."""
     path = os.path.join(fit_dir, "fit.json") if os.path.isdir(fit_dir) else fit_dir
     try:
         with open(path, encoding="utf-8") as fh:
             rec = json.load(fh)
     except (OSError, ValueError) as exc:
         raise UserError(f"{path}: cannot read a fit ({exc.__class__.__name__})") from None
+    if isinstance(rec, dict) and "parameters" not in rec and "error" in rec:
+        raise UserError(f"{path}: records a failed fit ({rec['error']}); it has no values")
     if not isinstance(rec, dict) or "parameters" not in rec or "free" not in rec:
         raise UserError(f"{path}: not a fit.json (no parameters/free)")
-    if not rec.get("solver", {}).get("success"):
+    if require_success and not rec.get("solver", {}).get("success"):
         raise UserError(f"{path}: the fit did not succeed (solver.success is false); "
                         "predictions from it would not be trustworthy")
     rec["_path"] = path

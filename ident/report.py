@@ -1,5 +1,7 @@
 """The automated fit report: DIR/report.html (one self-contained file, figures embedded as
-base64 PNG) and DIR/figures/*.png, built from DIR/fit.json alone (`shipident report DIR`).
+base64 PNG) and DIR/figures/*.png, rendered from a fit record (DIR/fit.json, or a FitResult's
+to_json) and the `shipident.report_data.ReportData` computed from it (`shipident report DIR`).
+This module renders; it runs no simulation (`prepare_report` does, when no data are given).
 
 Contents: verdict and solver summary; trial-versus-fit table with residuals in sigma; the
 parameter table (prior, fitted value, 95 % interval, bound-limited ones marked); correlation
@@ -11,16 +13,18 @@ standard's applicability; the studies present in DIR (`shipident study`: leave-o
 sensitivity to assumed particulars); provenance.
 """
 
-import base64
+from __future__ import annotations
+
 import html
-import io
 import json
 import math
 import os
+from typing import TYPE_CHECKING
 
-import numpy as np
+from .report_figures import correlation_figure, residuals_figure, save_png, trial_figure
 
-from .errors import ShipidentError, UserError
+if TYPE_CHECKING:  # annotations only: the renderer does not import the compute step
+    from .report_data import ReportData
 
 #: The usual acceptance of a least-squares fit, the data reproduced within their sigmas:
 #: chi-square per effective dof at most 2 and no residual beyond 3 sigma. A trial file's
@@ -66,28 +70,17 @@ def target_checks(rec):
 
 
 def _label(r):
-    return f"{r['trial']}:{r['quantity']}" + (f"[{r['index']}]" if r.get("index") else "")
+    return f"{r['trial']}:{_quantity(r)}"
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+def _quantity(r):
+    """A record's quantity with its list index, e.g. overshoot_deg[2]."""
+    return r["quantity"] + (f"[{r['index']}]" if r.get("index") else "")
 
 
-def _save(fig, fig_dir, name):
-    plt = _plt()
-    path = os.path.join(fig_dir, name)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    plt.close(fig)
-    data = buf.getvalue()
-    with open(path, "wb") as fh:
-        fh.write(data)
-    return name, base64.b64encode(data).decode("ascii")
+def _pct(value, ref):
+    """(value - ref) / ref in per cent, signed, one decimal; empty when ref is 0 or None."""
+    return f"{100 * (value - ref) / ref:+.1f} %" if ref else ""
 
 
 def _esc(x):
@@ -113,12 +106,30 @@ def _table(rows, cols, classes=None):
     return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
 
 
-def write_report(rec, out_dir):
-    """Write report.html and figures/ for the fit record `rec` (the fit.json dict) into
-    out_dir. Returns the report path. Simulations the report needs (fitted trajectories,
-    predictions, IMO manoeuvres) are re-run from the record; one that fails is stated in the
-    report, not hidden."""
-    plt = _plt()
+def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str:
+    """Write report.html and figures/ for the fit record `rec` into out_dir.
+
+    Parameters
+    ----------
+    rec : dict
+        The fit record: the fit.json dict, or a FitResult's ``to_json()``.
+    out_dir : str
+        The directory to write into (created if absent).
+    data : ReportData, optional
+        What the report shows that needs computing (`shipident.report_data.prepare_report`).
+        By default it is computed here, from `rec` and the studies found in out_dir.
+
+    Returns
+    -------
+    str
+        The path of report.html. A simulation that failed is stated in the report, not
+        hidden.
+    """
+    if data is None:
+        # the compute step (simulations, trial file, studies) only when none is handed over
+        from .report_data import prepare_report
+
+        data = prepare_report(rec, studies=out_dir)
     fig_dir = os.path.join(out_dir, "figures")
     os.makedirs(fig_dir, exist_ok=True)
     figures = []
@@ -136,9 +147,7 @@ def write_report(rec, out_dir):
                + _esc(f"solver status {solver.get('status')}, verification "
                       f"{'ok' if verification.get('ok') else 'failed'}")
                + ". Do not use its values for predictions.</p>")
-    from .fit import sign_changes
-
-    flipped = sign_changes(verification)
+    flipped = data.sign_changes
     if flipped:
         verdict += ("<p class='bad'>"
                     + _esc("Physically implausible: " + ", ".join(flipped) + " change sign "
@@ -182,11 +191,10 @@ def write_report(rec, out_dir):
     for r in res:
         z = r.get("z")
         rows.append({"trial": _esc(r["trial"]),
-                     "quantity": _esc(r["quantity"] + (f"[{r['index']}]" if r.get("index") else "")),
+                     "quantity": _esc(_quantity(r)),
                      "measured": _num(r["measured"]), "fitted": _num(r["fitted"]),
                      "sigma": _num(r["sigma"], 3), "residual / sigma": _num(z, 3),
-                     "fitted - measured": (f"{100 * (r['fitted'] - r['measured']) / r['measured']:+.1f} %"
-                                           if r.get("measured") else "")})
+                     "fitted - measured": _pct(r["fitted"], r["measured"])})
         classes.append("bad" if z is not None and abs(z) > 3 else "")
     text = _table(rows, ["trial", "quantity", "measured", "fitted", "sigma", "residual / sigma",
                          "fitted - measured"], classes)
@@ -194,17 +202,7 @@ def write_report(rec, out_dir):
     text += (f"<p class='bad'>{len(beyond)} residual(s) beyond 3 sigma.</p>" if beyond else
              "<p>No residual beyond 3 sigma.</p>")
     if res:
-        fig, ax = plt.subplots(figsize=(9, 3.2))
-        zs = [r["z"] for r in res]
-        labels = [f"{r['trial']}:{r['quantity']}{'' if not r.get('index') else r['index']}" for r in res]
-        ax.bar(range(len(zs)), zs, color=["tab:red" if abs(z) > 3 else "tab:blue" for z in zs])
-        ax.axhline(3, color="k", lw=0.5, ls="--")
-        ax.axhline(-3, color="k", lw=0.5, ls="--")
-        ax.set_xticks(range(len(zs)))
-        ax.set_xticklabels(labels, rotation=90, fontsize=6)
-        ax.set_ylabel("(measured - fitted) / sigma")
-        fig.tight_layout()
-        figures.append(_save(fig, fig_dir, "residuals.png"))
+        figures.append(save_png(residuals_figure(res), fig_dir, "residuals.png"))
         text += _img(figures[-1])
     sections.append(("Trials versus fit", text))
 
@@ -218,7 +216,8 @@ def write_report(rec, out_dir):
             lo95, hi95 = d["value"] - 1.96 * sd, d["value"] + 1.96 * sd
         rows.append({"parameter": _esc(n), "unit": _esc(d.get("unit")),
                      "prior": f"{_num(d['prior']['mean'])} &plusmn; {_num(d['prior']['std'], 3)}",
-                     "fitted": _num(d["value"]), "std": _num(sd, 3) if sd is not None else "(at bound)",
+                     "fitted": _num(d["value"]),
+                     "std": _num(sd, 3) if sd is not None else "(at bound)",
                      "95 % interval": f"[{_num(lo95)}, {_num(hi95)}]" if sd is not None else "",
                      "bounds": _esc(d.get("bounds")),
                      "note": "at a bound" if d.get("at_bound") else ""})
@@ -229,20 +228,7 @@ def write_report(rec, out_dir):
     # -- correlation -----------------------------------------------------------------------------
     corr = rec.get("correlation", {}).get("matrix")
     if corr and len(free) > 1:
-        C = np.array(corr, dtype=float)
-        fig, ax = plt.subplots(figsize=(1.0 + 0.6 * len(free), 0.8 + 0.6 * len(free)))
-        im = ax.imshow(C, vmin=-1, vmax=1, cmap="RdBu_r")
-        ax.set_xticks(range(len(free)))
-        ax.set_yticks(range(len(free)))
-        ax.set_xticklabels(free, rotation=90, fontsize=8)
-        ax.set_yticklabels(free, fontsize=8)
-        for i in range(len(free)):
-            for j in range(len(free)):
-                ax.text(j, i, f"{C[i, j]:.2f}", ha="center", va="center", fontsize=6)
-        fig.colorbar(im, ax=ax, shrink=0.8)
-        ax.set_title("correlation", fontsize=9)
-        fig.tight_layout()
-        figures.append(_save(fig, fig_dir, "correlation.png"))
+        figures.append(save_png(correlation_figure(corr, free), fig_dir, "correlation.png"))
         sections.append(("Correlation", _img(figures[-1])))
 
     # -- identifiability ---------------------------------------------------------------------
@@ -255,14 +241,20 @@ def write_report(rec, out_dir):
     sections.append(("Identifiability", text))
 
     # -- simulations with the fitted model ------------------------------------------------------
-    sim_text, pred_rows, imo_text = _simulated_sections(rec, fig_dir, figures)
+    if data.unavailable:
+        sim_text = pred_text = imo_text = f"<p class='bad'>{_esc(data.unavailable)}</p>"
+    else:
+        sim_text = _trajectories(data, fig_dir, figures)
+        pred_text = _predictions(data) + _offdesign(data, rec)
+        imo_text = _imo(data.imo)
     sections.append(("Fitted trials: trajectories and time histories", sim_text))
-    sections.append(("Predictions of the fitted trials (+/- 1 sigma)", pred_rows))
+    sections.append(("Predictions of the fitted trials (+/- 1 sigma)", pred_text))
     sections.append(("IMO MSC.137(76) criteria for the fitted model", imo_text))
-    sections.extend(_study_sections(out_dir))
+    sections.extend(_study_sections(data))
 
     # -- provenance ---------------------------------------------------------------------------
-    prov = [("command", _esc(rec.get("command", ""))), ("trial file", _esc(rec.get("trialset_file", ""))),
+    prov = [("command", _esc(rec.get("command", ""))),
+            ("trial file", _esc(rec.get("trialset_file", ""))),
             ("versions", _esc(json.dumps(rec.get("versions", {})))),
             ("notes", "<br>".join(_esc(n) for n in rec.get("notes", [])))]
     sources = rec.get("sources") or {}
@@ -309,18 +301,14 @@ def _img(fig):
     return f'<p><img alt="{_esc(name)}" src="data:image/png;base64,{b64}"></p>'
 
 
-def _study_sections(out_dir):
-    """Sections for the studies found in out_dir (`shipident study`): leave-one-out and
+def _study_sections(data):
+    """Sections for the studies of the fit directory (`shipident study`): leave-one-out and
     particulars sensitivity; a study not run, or unreadable, says so in its section."""
-    from .studies import LOO_FILE, PARTICULARS_FILE, read_studies
-
-    studies = read_studies(out_dir)
     out = []
-    for title, name, command, render in (
-            ("Leave-one-trial-out", LOO_FILE, "shipident study loo", _loo_section),
-            ("Sensitivity to assumed particulars", PARTICULARS_FILE,
+    for title, rec, command, render in (
+            ("Leave-one-trial-out", data.loo, "shipident study loo", _loo_section),
+            ("Sensitivity to assumed particulars", data.particulars,
              "shipident study particulars", _particulars_section)):
-        rec = studies.get(name)
         if rec is None:
             text = f"<p>Not run (<code>{command}</code>).</p>"
         elif "error" in rec:
@@ -344,7 +332,7 @@ def _loo_section(loo):
     rows, classes = [], []
     for r in loo["predictions"]:
         rows.append({"left out": _esc(r["trial"]),
-                     "quantity": _esc(r["quantity"] + (f"[{r['index']}]" if r.get("index") else "")),
+                     "quantity": _esc(_quantity(r)),
                      "measured": _num(r["measured"]), "sigma": _num(r["sigma"], 3),
                      "predicted": _num(r["predicted"]), "std": _num(r["std"], 3),
                      "z": _num(r["z"], 3)})
@@ -380,52 +368,60 @@ def _particulars_section(par):
              f"-{step:g} %": pct(c["minus_rel"]), f"+{step:g} %": pct(c["plus_rel"]),
              "-step / std": _num(c["minus_sigmas"], 3), "+step / std": _num(c["plus_sigmas"], 3)}
             for c in par["changes"]]
-    classes = ["bad" if any(c[k] is not None and abs(c[k]) > 1 for k in ("minus_sigmas", "plus_sigmas"))
-               else "" for c in par["changes"]]
+    classes = ["bad" if any(c[k] is not None and abs(c[k]) > 1
+                            for k in ("minus_sigmas", "plus_sigmas")) else ""
+               for c in par["changes"]]
     text += _table(rows, ["particular", "parameter", "nominal", "nominal std", f"-{step:g} %",
                           f"+{step:g} %", "-step / std", "+step / std"], classes)
     return text
 
 
-def _offdesign(ts, rec, model, fitted_ids):
+def _band(a, b):
+    return f"[{_num(a - b)}, {_num(a + b)}]" if b is not None else ""
+
+
+def _trajectories(data, fig_dir, figures):
+    """One figure per fitted trial: the fitted model's track and time histories."""
+    parts = []
+    for t in data.fitted:
+        if t.error is not None:
+            parts.append(f"<p class='bad'>{_esc(t.id)}: {_esc(t.error)}</p>")
+            continue
+        figures.append(save_png(trial_figure(t.result, t.measured), fig_dir, f"trial_{t.id}.png"))
+        parts.append(f"<h3>{_esc(t.id)}: {_esc(t.manoeuvre)}</h3>" + _img(figures[-1]))
+    return "".join(parts)
+
+
+def _predictions(data):
+    """The fitted trials predicted with +/- 1 sigma, beside the measured value."""
+    rows = [{"trial": _esc(t.id), "quantity": _esc(p.quantity), "predicted": _num(p.value),
+             "std": _num(p.std, 3), "band": _band(p.value, p.std),
+             "measured": _num(p.file[0][0] if p.file else None)}
+            for t in data.fitted for p in t.values]
+    return _table(rows, ["trial", "quantity", "predicted", "std", "band", "measured"])
+
+
+def _offdesign(data, rec):
     """Every trial of the set the fit did not use (other cases, other kinds of record, trials
     with nothing measured: the off-design cases), predicted with +/- 1 sigma; then, for a set
     with cases, each case's change from the fitted case beside the file's."""
-    from .conditions import conditions_to_json
-    from .predict import FittedModel
-
-    models = {model.case: model}
-    rows, classes, preds = [], [], {}
-    for t in ts.trials:
-        if t.id in fitted_ids:
-            continue
-        try:
-            if t.case not in models:
-                models[t.case] = FittedModel(rec, case=t.case)
-            metrics, nominal = models[t.case].predict(t.spec, t.conditions)
-        except ShipidentError as exc:
+    rows, classes = [], []
+    for t in data.offdesign:
+        if t.error is not None:
             rows.append({"trial": _esc(t.id), "case": _esc(t.case), "manoeuvre": _esc(t.manoeuvre),
-                         "quantity": "", "predicted": "FAILED", "note": _esc(exc)})
+                         "quantity": "", "predicted": "FAILED", "note": _esc(t.error)})
             classes.append("bad")
             continue
-        preds[t.id] = metrics
-        cond = ", ".join(f"{k}={v}" for k, v in conditions_to_json(t.conditions).items())
-        notes = "; ".join(nominal.notes)
-        for name, (v, sd) in metrics.items():
-            vals = v if isinstance(v, list) else [v]
-            sds = sd if isinstance(sd, list) else [sd]
-            for k, (a, b) in enumerate(zip(vals, sds), 1):
-                meas = [q for q in t.measured if q.quantity == name and (q.index or 1) == k]
-                rows.append({"trial": _esc(t.id), "case": _esc(t.case),
-                             "manoeuvre": _esc(f"{t.manoeuvre} {cond}".strip()),
-                             "quantity": _esc(name + (f"[{k}]" if isinstance(v, list) else "")),
-                             "predicted": _num(a), "std": _num(b, 3),
-                             "band": f"[{_num(a - b)}, {_num(a + b)}]" if b is not None else "",
-                             "file": "<br>".join(f"{_num(q.target)} ({_esc(q.kind)})" for q in meas),
-                             "model - file": "<br>".join(
-                                 f"{100 * (a - q.target) / q.target:+.1f} %" for q in meas if q.target),
-                             "note": _esc(notes)})
-                classes.append("")
+        for p in t.values:
+            rows.append({"trial": _esc(t.id), "case": _esc(t.case),
+                         "manoeuvre": _esc(f"{t.manoeuvre} {t.conditions}".strip()),
+                         "quantity": _esc(p.quantity), "predicted": _num(p.value),
+                         "std": _num(p.std, 3), "band": _band(p.value, p.std),
+                         "file": "<br>".join(f"{_num(v)} ({_esc(kind)})" for v, kind in p.file),
+                         "model - file": "<br>".join(
+                             _pct(p.value, v) for v, _ in p.file if v),
+                         "note": _esc("; ".join(t.notes))})
+            classes.append("")
     if not rows:
         return "<p>Every trial of the set was fitted: no off-design predictions.</p>"
     text = ("<h3>Trials not fitted (off-design, other cases, other kinds of record)</h3>"
@@ -434,20 +430,13 @@ def _offdesign(ts, rec, model, fitted_ids):
             "their kind; a note flags a model outside its range.</p>"
             + _table(rows, ["trial", "case", "manoeuvre", "quantity", "predicted", "std", "band",
                             "file", "model - file", "note"], classes))
-    return text + _case_changes(ts, rec, preds)
+    return text + _case_changes(data, rec)
 
 
-def _case_changes(ts, rec, preds):
+def _case_changes(data, rec):
     """Each other case's change from the fitted case, model beside file (HERSO's retrofits:
     seed 002 Tables 3-4), scored as `shipident.compare.case_changes` defines."""
-    from .compare import (
-        CHANGE_SCORED,
-        CHANGE_SIGNIFICANT,
-        CHANGE_TOLERANCE,
-        case_changes,
-    )
-
-    changes = case_changes(ts, rec, preds)
+    changes = data.case_changes
     if not changes:
         return ""
     rows = [{"case": _esc(c["case"]), "trial": _esc(c["trial"]), "quantity": _esc(c["quantity"]),
@@ -459,85 +448,24 @@ def _case_changes(ts, rec, preds):
     met = sum(c["met"] for c in scored)
     return (f"<h3>Changes from case {_esc(rec.get('case'))}</h3><p>Model change = predicted in "
             f"the case over fitted in case {_esc(rec.get('case'))}; file change likewise from "
-            f"the trial file. A file change beyond {100 * CHANGE_SIGNIFICANT:g} % in "
-            f"{_esc(', '.join(CHANGE_SCORED))} is met when the model has its sign and is "
-            f"within +/-{100 * CHANGE_TOLERANCE:g} % of its size: "
+            f"the trial file. A file change beyond {100 * data.change_significant:g} % in "
+            f"{_esc(', '.join(data.change_scored))} is met when the model has its sign and is "
+            f"within +/-{100 * data.change_tolerance:g} % of its size: "
             f"<b>{met} of {len(scored)} met</b>.</p>"
             + _table(rows, ["case", "trial", "quantity", "file change", "model change", "target"],
                      ["bad" if c["met"] is False else "" for c in changes]))
 
 
-def _simulated_sections(rec, fig_dir, figures):
-    """Trajectory figures, prediction table and IMO table from the fitted model."""
-    from .imo import applicability, imo_criteria
-    from .plots import plot_simulation
-    from .predict import FittedModel
-    from .simulation import simulate
-    from .trials import load_trialset
-
-    try:
-        ts = load_trialset(rec.get("trialset_file") or rec["trialset"])
-    except ShipidentError as exc:
-        msg = f"<p class='bad'>Cannot re-simulate: {_esc(exc)}</p>"
-        return msg, msg, msg
-    model, err = None, "the fit did not succeed"
-    if rec.get("solver", {}).get("success"):
-        try:
-            model = FittedModel(rec)
-        except ShipidentError as exc:
-            err = str(exc)
-    if model is None:
-        msg = f"<p class='bad'>No simulations with the fitted model: {_esc(err)}.</p>"
-        return msg, msg, msg
-    fitted_ids = {r["trial"] for r in rec.get("residuals", [])}
-    sim_parts, pred_rows = [], []
-    for t in ts.trials:
-        if t.id not in fitted_ids:
-            continue
-        try:
-            metrics, nominal = model.predict(t.spec, t.conditions)
-        except ShipidentError as exc:
-            sim_parts.append(f"<p class='bad'>{_esc(t.id)}: {_esc(exc)}</p>")
-            continue
-        measured = [(q.quantity + (f"[{q.index}]" if q.index else ""), q.target) for q in t.measured]
-        fig = plot_simulation(nominal, None, measured=measured)
-        figures.append(_save(fig, fig_dir, f"trial_{t.id}.png"))
-        sim_parts.append(f"<h3>{_esc(t.id)}: {_esc(t.manoeuvre)}</h3>" + _img(figures[-1]))
-        for name, (v, sd) in metrics.items():
-            vals = v if isinstance(v, list) else [v]
-            sds = sd if isinstance(sd, list) else [sd]
-            for k, (a, b) in enumerate(zip(vals, sds), 1):
-                meas = next((q.target for q in t.measured if q.quantity == name and
-                             (q.index or 1) == k), None)
-                pred_rows.append({"trial": _esc(t.id), "quantity": _esc(name + (f"[{k}]" if isinstance(v, list) else "")),
-                                  "predicted": _num(a), "std": _num(b, 3),
-                                  "band": f"[{_num(a - b)}, {_num(a + b)}]" if b is not None else "",
-                                  "measured": _num(meas)})
-    pred = _table(pred_rows, ["trial", "quantity", "predicted", "std", "band", "measured"])
-    pred += _offdesign(ts, rec, model, fitted_ids)
-    # IMO: the standard's manoeuvres at the service speed
-    ship = model.ship
-    fitted_ship = model._ship(model.values)
-    app = applicability(ship.L, high_speed_craft=False)
-    metrics_by = {}
-    notes = []
-    for spec in ("turn:35", "turn:-35", "zigzag:10/10", "zigzag:20/20", "crashstop"):
-        try:
-            metrics_by[spec] = simulate(fitted_ship, spec).metrics  # nominal values only
-        except ShipidentError as exc:
-            notes.append(f"{spec}: {exc}")
-    try:
-        rows = imo_criteria(ship.L, ship.U_service, metrics_by)
-    except (ShipidentError, UserError) as exc:
-        rows = []
-        notes.append(str(exc))
-    imo_rows = [{"criterion": _esc(r["criterion"]), "spec": _esc(r["spec"]),
-                 "value": _num(r["value"]), "limit": _num(r["limit"]), "unit": _esc(r["unit"]),
-                 "margin": _num(r["margin"]), "passed": "yes" if r["passed"] else "NO",
-                 "note": _esc(r.get("note", ""))} for r in rows]
-    imo = (f"<p>Applicability: {_esc(app.get('reason'))} "
-           f"(applies: {_esc(app.get('applies'))}). Test speed: the ship's service speed "
-           f"{ship.U_service:.3g} m/s.</p>"
-           + _table(imo_rows, ["criterion", "spec", "value", "limit", "unit", "margin", "passed", "note"])
-           + "".join(f"<p class='bad'>{_esc(n)}</p>" for n in notes))
-    return "".join(sim_parts), pred, imo
+def _imo(imo):
+    """The IMO MSC.137(76) criteria of the fitted model at the service speed."""
+    rows = [{"criterion": _esc(r["criterion"]), "spec": _esc(r["spec"]),
+             "value": _num(r["value"]), "limit": _num(r["limit"]), "unit": _esc(r["unit"]),
+             "margin": _num(r["margin"]), "passed": "yes" if r["passed"] else "NO",
+             "note": _esc(r.get("note", ""))} for r in imo.rows]
+    app = imo.applicability
+    return (f"<p>Applicability: {_esc(app.get('reason'))} "
+            f"(applies: {_esc(app.get('applies'))}). Test speed: the ship's service speed "
+            f"{imo.speed:.3g} m/s.</p>"
+            + _table(rows, ["criterion", "spec", "value", "limit", "unit", "margin", "passed",
+                            "note"])
+            + "".join(f"<p class='bad'>{_esc(n)}</p>" for n in imo.notes))
