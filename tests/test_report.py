@@ -26,6 +26,17 @@ def fit_dir(tmp_path_factory):
     return out
 
 
+@pytest.fixture(scope="module")
+def prepared(fit_dir):
+    """The fit record of fit_dir and its ReportData, computed once."""
+    import json
+
+    from shipident.report_data import prepare_report
+
+    rec = json.loads((fit_dir / "fit.json").read_text())
+    return rec, prepare_report(rec, studies=str(fit_dir))
+
+
 def test_report_is_self_contained_with_figures(fit_dir):
     page = (fit_dir / "report.html").read_text()
     imgs = re.findall(r'src="data:image/png;base64,([^"]+)"', page)
@@ -67,7 +78,7 @@ def test_report_renders_in_headless_chromium(fit_dir, tmp_path):
     assert int(total.group(1)) >= 4 and loaded.group(1) == total.group(1)
 
 
-def test_report_judges_the_goodness_of_fit(fit_dir, tmp_path):
+def test_report_judges_the_goodness_of_fit(fit_dir, prepared, tmp_path):
     """The verdict states chi-square per dof against the acceptance of 2 and says MISSED
     when the data are not reproduced within their sigmas."""
     import json
@@ -77,10 +88,11 @@ def test_report_judges_the_goodness_of_fit(fit_dir, tmp_path):
     rec = json.loads((fit_dir / "fit.json").read_text())
     from pathlib import Path
 
-    page = Path(write_report(rec, str(tmp_path / "good"))).read_text()
+    data = prepared[1]  # the runs do not depend on chi-square
+    page = Path(write_report(rec, str(tmp_path / "good"), data)).read_text()
     assert "acceptance at most 2: met" in page
     rec["chi2"] = 5.0 * rec["dof_effective"]  # as if the residuals were larger
-    page = Path(write_report(rec, str(tmp_path / "bad"))).read_text()
+    page = Path(write_report(rec, str(tmp_path / "bad"), data)).read_text()
     assert "acceptance at most 2: MISSED" in page and "model error" in page
 
 
@@ -102,7 +114,7 @@ def test_report_says_when_a_speed_dependent_derivative_changes_sign(fit_dir, tmp
     assert "Physically implausible: N_r change sign" in page
 
 
-def test_report_checks_the_trial_files_targets(fit_dir, tmp_path):
+def test_report_checks_the_trial_files_targets(fit_dir, prepared, tmp_path):
     """fit.targets (in fit.json as "targets") replace the usual acceptance and may add
     within_pct; the verdict checks each once, met or MISSED, naming every value that misses."""
     import json
@@ -123,8 +135,103 @@ def test_report_checks_the_trial_files_targets(fit_dir, tmp_path):
     assert "target at most 1e-09: MISSED" in checks[0][1]
     assert "acceptance at most 3: met" in checks[1][1]  # not in the file: the default
     assert worst["trial"] in checks[2][1] and "MISSED" in checks[2][1]
-    page = Path(write_report(rec, str(tmp_path / "t"))).read_text()
+    page = Path(write_report(rec, str(tmp_path / "t"), prepared[1])).read_text()
     assert page.count("Chi-square per effective dof") == 1 and "model error" in page
     assert "Every fitted value within" in page
     rec["targets"] = {"within_pct": 2 * off}
     assert target_checks(rec)[2][2] is True
+
+
+def test_report_renders_a_record_and_its_data_without_simulating(prepared, tmp_path,
+                                                                 monkeypatch):
+    """write_report with a ReportData renders only: every way to a simulation raises."""
+    from pathlib import Path
+
+    import shipident.predict
+    import shipident.report_data
+    import shipident.simulation
+    from shipident.report import write_report
+
+    rec, data = prepared
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("the report simulated")
+
+    for module in (shipident.simulation, shipident.predict, shipident.report_data):
+        monkeypatch.setattr(module, "simulate", forbidden)
+    monkeypatch.setattr(shipident.predict.FittedModel, "predict", forbidden)
+    monkeypatch.setattr(shipident.report_data, "prepare_report", forbidden)
+    page = Path(write_report(rec, str(tmp_path), data)).read_text(encoding="utf-8")
+    for section in ("Summary", "Trials versus fit", "Parameters", "Correlation",
+                    "Identifiability", "Fitted trials: trajectories and time histories",
+                    "Predictions of the fitted trials", "IMO MSC.137(76) criteria",
+                    "Leave-one-trial-out", "Sensitivity to assumed particulars", "Provenance"):
+        assert f"<h2>{section}" in page
+    assert len(re.findall(r'src="data:image/png;base64,', page)) == 2 + len(data.fitted)
+    for t in data.fitted:
+        assert f"<h3>{t.id}: {t.manoeuvre}</h3>" in page
+    assert "Every trial of the set was fitted" in page and not data.offdesign
+    assert "advance" in page.split("IMO MSC.137(76) criteria")[1]
+
+
+def test_report_states_why_nothing_was_simulated(prepared, tmp_path):
+    """A ReportData without runs (trial set unreadable, fit failed) puts its reason in each
+    section the runs would fill; a study unreadable or not run says so."""
+    from pathlib import Path
+
+    from shipident.report import write_report
+    from shipident.report_data import ReportData
+
+    rec, _ = prepared
+    why = "Cannot re-simulate: trial set <x> not found"
+    data = ReportData(unavailable=why, loo={"error": "loo.json: unreadable (ValueError)"})
+    page = Path(write_report(rec, str(tmp_path), data)).read_text()
+    assert page.count("<p class='bad'>Cannot re-simulate: trial set &lt;x&gt; not found</p>") == 3
+    assert "loo.json: unreadable (ValueError)" in page
+    assert "Not run (<code>shipident study particulars</code>)" in page
+    assert len(re.findall(r'src="data:image/png;base64,', page)) == 2  # residuals, correlation
+
+
+def test_the_report_modules_import_no_simulation():
+    """report.py, report_figures.py and plots.py import nothing that simulates or loads; the
+    compute step (report_data) is imported by write_report only when it is given no data."""
+    import ast
+    from pathlib import Path
+
+    import shipident
+
+    heavy = {"simulation", "predict", "ships", "trials", "fit", "compare", "studies", "imo",
+             "api", "models"}
+    root = Path(shipident.__file__).parent
+    for name in ("report.py", "report_figures.py", "plots.py"):
+        tree = ast.parse((root / name).read_text())
+        modules = set()  # every import anywhere in the file, functions included
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                modules.add(("." * node.level) + (node.module or ""))
+            elif isinstance(node, ast.Import):
+                modules.update(a.name for a in node.names)
+        imported = {m.lstrip(".").removeprefix("shipident.").split(".")[0] for m in modules
+                    if m.startswith((".", "shipident"))}
+        assert not imported & heavy, (name, imported & heavy)
+        top = {n.module for n in tree.body if isinstance(n, ast.ImportFrom) and n.level}
+        assert "report_data" not in top, name
+
+
+def test_report_of_a_fit_that_did_not_succeed(prepared, tmp_path, capsys):
+    """`shipident report` reads fit.json through shipident.predict.load_fit: a solve that did
+    not succeed is reported (and says so), a record of a failed fit is a user error."""
+    import json
+
+    rec, _ = prepared
+    failed = dict(rec, solver=dict(rec["solver"], success=False, status="Infeasible"))
+    (tmp_path / "fit.json").write_text(json.dumps(failed))
+    assert main(["report", str(tmp_path)]) == 0
+    page = (tmp_path / "report.html").read_text()
+    assert "This fit did NOT succeed" in page
+    assert page.count("No simulations with the fitted model: the fit did not succeed.") == 3
+    (tmp_path / "fit.json").write_text(json.dumps({"trialset": "rep", "error": "no solve",
+                                                   "solver": {"success": False}}))
+    capsys.readouterr()
+    assert main(["report", str(tmp_path)]) == 1
+    assert "records a failed fit (no solve)" in capsys.readouterr().err
