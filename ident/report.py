@@ -132,15 +132,44 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
         data = prepare_report(rec, studies=out_dir)
     fig_dir = os.path.join(out_dir, "figures")
     os.makedirs(fig_dir, exist_ok=True)
-    figures = []
-    sections = []
+
+    def embed(fig, name):
+        """Save `fig` as figures/NAME and return it as an embedded image."""
+        return _img(save_png(fig, fig_dir, name))
+
     free = rec.get("free", [])
-    params = rec.get("parameters", {})
+    sections = [("Summary", _summary(rec, data)),
+                ("Trials versus fit", _residuals(rec, embed)),
+                ("Parameters", _parameters(rec))]
+    corr = rec.get("correlation", {}).get("matrix")
+    if corr and len(free) > 1:
+        sections.append(("Correlation", embed(correlation_figure(corr, free), "correlation.png")))
+    sections.append(("Identifiability", _identifiability(rec)))
+    # the sections of the fitted model's runs
+    if data.unavailable:
+        sim_text = pred_text = imo_text = f"<p class='bad'>{_esc(data.unavailable)}</p>"
+    else:
+        sim_text = _trajectories(data, embed)
+        pred_text = _predictions(data) + _offdesign(data, rec)
+        imo_text = _imo(data.imo)
+    sections.append(("Fitted trials: trajectories and time histories", sim_text))
+    sections.append(("Predictions of the fitted trials (+/- 1 sigma)", pred_text))
+    sections.append(("IMO MSC.137(76) criteria for the fitted model", imo_text))
+    sections.extend(_study_sections(data))
+    sections.append(("Provenance", _provenance(rec)))
+    path = os.path.join(out_dir, "report.html")
+    with open(path + ".part", "w", encoding="utf-8") as fh:
+        fh.write(_page(rec, sections))
+    os.replace(path + ".part", path)
+    return path
+
+
+def _summary(rec, data):
+    """The verdict (success, physical plausibility, acceptance or targets) and the summary."""
+    free = rec.get("free", [])
     success = bool(rec.get("solver", {}).get("success"))
     verification = rec.get("verification", {})
     solver = rec.get("solver", {})
-
-    # -- verdict -------------------------------------------------------------------------------
     verdict = ("<p class='ok'>The fit converged and its re-simulation agrees with the NLP: "
                "success.</p>" if success else
                "<p class='bad'>This fit did NOT succeed: "
@@ -154,7 +183,6 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
                            "within the Froude numbers of the fitted trials (their speed "
                            "polynomials; see the notes). The fit reproduces the data with "
                            "derivatives no hull has there.") + "</p>")
-    und = rec.get("identifiability", {}).get("unidentifiable", [])
     dof = rec.get("dof_effective")
     chi2 = rec.get("chi2")
     checks = target_checks(rec) if success else []
@@ -182,10 +210,11 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
                               f"{verification.get('max_rel_diff', float('nan')):.3g}; tolerance "
                               f"{verification.get('tolerance')}; ok = {verification.get('ok')}")),
     ]
-    sections.append(("Summary", verdict + _table([{"item": a, "value": b} for a, b in summary],
-                                                 ["item", "value"])))
+    return verdict + _table([{"item": a, "value": b} for a, b in summary], ["item", "value"])
 
-    # -- residuals -----------------------------------------------------------------------------
+
+def _residuals(rec, embed):
+    """Trials versus fit: each fitted value beside its measurement, in sigma, and the chart."""
     res = rec.get("residuals", [])
     rows, classes = [], []
     for r in res:
@@ -202,13 +231,15 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
     text += (f"<p class='bad'>{len(beyond)} residual(s) beyond 3 sigma.</p>" if beyond else
              "<p>No residual beyond 3 sigma.</p>")
     if res:
-        figures.append(save_png(residuals_figure(res), fig_dir, "residuals.png"))
-        text += _img(figures[-1])
-    sections.append(("Trials versus fit", text))
+        text += embed(residuals_figure(res), "residuals.png")
+    return text
 
-    # -- parameters ----------------------------------------------------------------------------
+
+def _parameters(rec):
+    """The free parameters: prior, fitted value, std, 95 % interval, bounds."""
+    params = rec.get("parameters", {})
     rows, classes = [], []
-    for n in free:
+    for n in rec.get("free", []):
         d = params[n]
         sd = d.get("std")
         lo95 = hi95 = None
@@ -222,48 +253,37 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
                      "bounds": _esc(d.get("bounds")),
                      "note": "at a bound" if d.get("at_bound") else ""})
         classes.append("bad" if d.get("at_bound") else "")
-    sections.append(("Parameters", _table(rows, ["parameter", "unit", "prior", "fitted", "std",
-                                                 "95 % interval", "bounds", "note"], classes)))
+    return _table(rows, ["parameter", "unit", "prior", "fitted", "std", "95 % interval",
+                         "bounds", "note"], classes)
 
-    # -- correlation -----------------------------------------------------------------------------
-    corr = rec.get("correlation", {}).get("matrix")
-    if corr and len(free) > 1:
-        figures.append(save_png(correlation_figure(corr, free), fig_dir, "correlation.png"))
-        sections.append(("Correlation", _img(figures[-1])))
 
-    # -- identifiability ---------------------------------------------------------------------
+def _identifiability(rec):
+    """The whitened Jacobian's singular values and the parameters the data do not determine."""
     ident = rec.get("identifiability", {})
+    und = ident.get("unidentifiable", [])
     sv = ident.get("singular_values", [])
     text = (f"<p>Singular values of the whitened data Jacobian ({_esc(ident.get('units', ''))}): "
             f"{', '.join(_num(s, 3) for s in sv)}. Threshold {_num(ident.get('threshold'))}.</p>")
     text += ("<p class='bad'>Not determined by the data: " + _esc(", ".join(und)) + "</p>" if und
              else "<p class='ok'>Every free parameter is determined by the data.</p>")
-    sections.append(("Identifiability", text))
+    return text
 
-    # -- simulations with the fitted model ------------------------------------------------------
-    if data.unavailable:
-        sim_text = pred_text = imo_text = f"<p class='bad'>{_esc(data.unavailable)}</p>"
-    else:
-        sim_text = _trajectories(data, fig_dir, figures)
-        pred_text = _predictions(data) + _offdesign(data, rec)
-        imo_text = _imo(data.imo)
-    sections.append(("Fitted trials: trajectories and time histories", sim_text))
-    sections.append(("Predictions of the fitted trials (+/- 1 sigma)", pred_text))
-    sections.append(("IMO MSC.137(76) criteria for the fitted model", imo_text))
-    sections.extend(_study_sections(data))
 
-    # -- provenance ---------------------------------------------------------------------------
+def _provenance(rec):
+    """Command, trial file, versions, notes and the trial file's sources."""
     prov = [("command", _esc(rec.get("command", ""))),
             ("trial file", _esc(rec.get("trialset_file", ""))),
             ("versions", _esc(json.dumps(rec.get("versions", {})))),
             ("notes", "<br>".join(_esc(n) for n in rec.get("notes", [])))]
     sources = rec.get("sources") or {}
     prov += [(f"source {k}", _esc(v)) for k, v in sources.items()]
-    sections.append(("Provenance", _table([{"item": a, "value": b} for a, b in prov],
-                                          ["item", "value"])))
+    return _table([{"item": a, "value": b} for a, b in prov], ["item", "value"])
 
+
+def _page(rec, sections):
+    """The HTML page of the (title, html) sections."""
     body = "".join(f"<h2>{_esc(t)}</h2>{c}" for t, c in sections)
-    page = f"""<!DOCTYPE html>
+    return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <title>shipident fit report: {_esc(rec.get('trialset'))}</title>
 <style>
@@ -289,11 +309,6 @@ window.addEventListener("load", function () {{
 {body}
 </body></html>
 """
-    path = os.path.join(out_dir, "report.html")
-    with open(path + ".part", "w", encoding="utf-8") as fh:
-        fh.write(page)
-    os.replace(path + ".part", path)
-    return path
 
 
 def _img(fig):
@@ -380,15 +395,15 @@ def _band(a, b):
     return f"[{_num(a - b)}, {_num(a + b)}]" if b is not None else ""
 
 
-def _trajectories(data, fig_dir, figures):
+def _trajectories(data, embed):
     """One figure per fitted trial: the fitted model's track and time histories."""
     parts = []
     for t in data.fitted:
         if t.error is not None:
             parts.append(f"<p class='bad'>{_esc(t.id)}: {_esc(t.error)}</p>")
             continue
-        figures.append(save_png(trial_figure(t.result, t.measured), fig_dir, f"trial_{t.id}.png"))
-        parts.append(f"<h3>{_esc(t.id)}: {_esc(t.manoeuvre)}</h3>" + _img(figures[-1]))
+        parts.append(f"<h3>{_esc(t.id)}: {_esc(t.manoeuvre)}</h3>"
+                     + embed(trial_figure(t.result, t.measured), f"trial_{t.id}.png"))
     return "".join(parts)
 
 
@@ -458,6 +473,8 @@ def _case_changes(data, rec):
 
 def _imo(imo):
     """The IMO MSC.137(76) criteria of the fitted model at the service speed."""
+    if imo is None:
+        return "<p class='bad'>No IMO check in the report's data.</p>"
     rows = [{"criterion": _esc(r["criterion"]), "spec": _esc(r["spec"]),
              "value": _num(r["value"]), "limit": _num(r["limit"]), "unit": _esc(r["unit"]),
              "margin": _num(r["margin"]), "passed": "yes" if r["passed"] else "NO",
