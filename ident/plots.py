@@ -2,10 +2,17 @@
 non-interactive Agg backend (no screen on the machines this runs on)."""
 
 import math
+from types import ModuleType
 
 
-def pyplot():
-    """matplotlib.pyplot with the Agg backend (imported on first use: start-up cost)."""
+def pyplot() -> ModuleType:
+    """matplotlib.pyplot, imported on first use (start-up cost) with the Agg backend.
+
+    Returns
+    -------
+    module
+        ``matplotlib.pyplot``.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

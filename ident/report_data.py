@@ -238,6 +238,7 @@ def _run(t: Trial, predict) -> TrialPrediction:
 
 
 def _trial_prediction(t: Trial, metrics, nominal):
+    """A predicted trial: its values flattened and paired with the file's, its run."""
     values = []
     for name, (v, sd) in metrics.items():
         vals = v if isinstance(v, list) else [v]
@@ -266,6 +267,6 @@ def _imo(model):
             imo.notes.append(f"{spec}: {exc}")
     try:
         imo.rows = imo_criteria(ship.L, ship.U_service, metrics_by)
-    except (ShipidentError, UserError) as exc:
+    except ShipidentError as exc:  # a UserError among them: no length or speed to check with
         imo.notes.append(str(exc))
     return imo
