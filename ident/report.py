@@ -1,7 +1,10 @@
 """The automated fit report: DIR/report.html (one self-contained file, figures embedded as
 base64 PNG) and DIR/figures/*.png, rendered from a fit record (DIR/fit.json, or a FitResult's
 to_json) and the `shipident.report_data.ReportData` computed from it (`shipident report DIR`).
-This module renders; it runs no simulation (`prepare_report` does, when no data are given).
+Rendering only, no simulation (`shipident.report_data.prepare_report` runs them, here only
+when write_report is given no data): this module the page and the record's sections,
+`report_sections` those of the computed data, `report_figures` the figures, `report_html` the
+HTML pieces.
 
 Contents: verdict and solver summary; trial-versus-fit table with residuals in sigma; the
 parameter table (prior, fitted value, 95 % interval, bound-limited ones marked); correlation
@@ -15,13 +18,13 @@ sensitivity to assumed particulars); provenance.
 
 from __future__ import annotations
 
-import html
 import json
-import math
 import os
 from typing import TYPE_CHECKING
 
-from .report_figures import correlation_figure, residuals_figure, save_png, trial_figure
+from .report_figures import correlation_figure, residuals_figure, save_png
+from .report_html import esc, img, num, percent_change, quantity_label, table
+from .report_sections import run_sections, study_sections
 
 if TYPE_CHECKING:  # annotations only: the renderer does not import the compute step
     from .report_data import ReportData
@@ -70,40 +73,7 @@ def target_checks(rec):
 
 
 def _label(r):
-    return f"{r['trial']}:{_quantity(r)}"
-
-
-def _quantity(r):
-    """A record's quantity with its list index, e.g. overshoot_deg[2]."""
-    return r["quantity"] + (f"[{r['index']}]" if r.get("index") else "")
-
-
-def _pct(value, ref):
-    """(value - ref) / ref in per cent, signed, one decimal; empty when ref is 0 or None."""
-    return f"{100 * (value - ref) / ref:+.1f} %" if ref else ""
-
-
-def _esc(x):
-    return html.escape(str(x))
-
-
-def _num(x, digits=5):
-    if x is None:
-        return ""
-    if isinstance(x, float):
-        if not math.isfinite(x):
-            return ""
-        return f"{x:.{digits}g}"
-    return _esc(x)
-
-
-def _table(rows, cols, classes=None):
-    head = "".join(f"<th>{_esc(c)}</th>" for c in cols)
-    body = []
-    for i, r in enumerate(rows):
-        cls = f' class="{classes[i]}"' if classes and classes[i] else ""
-        body.append(f"<tr{cls}>" + "".join(f"<td>{r.get(c, '')}</td>" for c in cols) + "</tr>")
-    return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
+    return f"{r['trial']}:{quantity_label(r)}"
 
 
 def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str:
@@ -135,7 +105,7 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
 
     def embed(fig, name):
         """Save `fig` as figures/NAME and return it as an embedded image."""
-        return _img(save_png(fig, fig_dir, name))
+        return img(save_png(fig, fig_dir, name))
 
     free = rec.get("free", [])
     sections = [("Summary", _summary(rec, data)),
@@ -145,17 +115,8 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
     if corr and len(free) > 1:
         sections.append(("Correlation", embed(correlation_figure(corr, free), "correlation.png")))
     sections.append(("Identifiability", _identifiability(rec)))
-    # the sections of the fitted model's runs
-    if data.unavailable:
-        sim_text = pred_text = imo_text = f"<p class='bad'>{_esc(data.unavailable)}</p>"
-    else:
-        sim_text = _trajectories(data, embed)
-        pred_text = _predictions(data) + _offdesign(data, rec)
-        imo_text = _imo(data.imo)
-    sections.append(("Fitted trials: trajectories and time histories", sim_text))
-    sections.append(("Predictions of the fitted trials (+/- 1 sigma)", pred_text))
-    sections.append(("IMO MSC.137(76) criteria for the fitted model", imo_text))
-    sections.extend(_study_sections(data))
+    sections.extend(run_sections(rec, data, embed))
+    sections.extend(study_sections(data))
     sections.append(("Provenance", _provenance(rec)))
     path = os.path.join(out_dir, "report.html")
     with open(path + ".part", "w", encoding="utf-8") as fh:
@@ -173,13 +134,13 @@ def _summary(rec, data):
     verdict = ("<p class='ok'>The fit converged and its re-simulation agrees with the NLP: "
                "success.</p>" if success else
                "<p class='bad'>This fit did NOT succeed: "
-               + _esc(f"solver status {solver.get('status')}, verification "
+               + esc(f"solver status {solver.get('status')}, verification "
                       f"{'ok' if verification.get('ok') else 'failed'}")
                + ". Do not use its values for predictions.</p>")
     flipped = data.sign_changes
     if flipped:
         verdict += ("<p class='bad'>"
-                    + _esc("Physically implausible: " + ", ".join(flipped) + " change sign "
+                    + esc("Physically implausible: " + ", ".join(flipped) + " change sign "
                            "within the Froude numbers of the fitted trials (their speed "
                            "polynomials; see the notes). The fit reproduces the data with "
                            "derivatives no hull has there.") + "</p>")
@@ -187,30 +148,30 @@ def _summary(rec, data):
     chi2 = rec.get("chi2")
     checks = target_checks(rec) if success else []
     for _, text, met in checks:
-        verdict += f"<p class='{'ok' if met else 'bad'}'>" + _esc(text) + "</p>"
+        verdict += f"<p class='{'ok' if met else 'bad'}'>" + esc(text) + "</p>"
     if any(not met for key, _, met in checks if key in ACCEPTANCE):
         verdict += ("<p class='bad'>The model does not reproduce the data within their "
                     "sigmas, so its predictions carry a model error the bands below do not "
                     "contain.</p>")
     summary = [
-        ("trial set", _esc(rec.get("trialset"))), ("ship", _esc(rec.get("ship"))),
-        ("case", _esc(rec.get("case"))), ("free parameters", _esc(", ".join(free))),
-        ("data fitted", _esc(len(rec.get("residuals", [])))),
-        ("chi-square", _num(chi2)), ("effective degrees of freedom", _num(dof)),
-        ("chi-square per effective dof", _num(chi2 / dof) if chi2 is not None and dof else "n/a"),
-        ("prior weight", _num(rec.get("prior_weight"))),
-        ("solver", _esc(f"{solver.get('status')}, {solver.get('iterations')} "
+        ("trial set", esc(rec.get("trialset"))), ("ship", esc(rec.get("ship"))),
+        ("case", esc(rec.get("case"))), ("free parameters", esc(", ".join(free))),
+        ("data fitted", esc(len(rec.get("residuals", [])))),
+        ("chi-square", num(chi2)), ("effective degrees of freedom", num(dof)),
+        ("chi-square per effective dof", num(chi2 / dof) if chi2 is not None and dof else "n/a"),
+        ("prior weight", num(rec.get("prior_weight"))),
+        ("solver", esc(f"{solver.get('status')}, {solver.get('iterations')} "
                         f"{SOLVER_NAMES.get(solver.get('method', 'ipopt'), 'solver')}"
                         + (f" ({solver['algorithm']})" if solver.get("algorithm") else "")
                         + " iterations"
                         + (f" and {solver['polish'].get('steps')} polish steps"
                            if isinstance(solver.get("polish"), dict) else "")
                         + f", {solver.get('wall_s', float('nan')):.2f} s")),
-        ("verification", _esc(f"max relative difference NLP vs simulator "
+        ("verification", esc(f"max relative difference NLP vs simulator "
                               f"{verification.get('max_rel_diff', float('nan')):.3g}; tolerance "
                               f"{verification.get('tolerance')}; ok = {verification.get('ok')}")),
     ]
-    return verdict + _table([{"item": a, "value": b} for a, b in summary], ["item", "value"])
+    return verdict + table([{"item": a, "value": b} for a, b in summary], ["item", "value"])
 
 
 def _residuals(rec, embed):
@@ -219,13 +180,13 @@ def _residuals(rec, embed):
     rows, classes = [], []
     for r in res:
         z = r.get("z")
-        rows.append({"trial": _esc(r["trial"]),
-                     "quantity": _esc(_quantity(r)),
-                     "measured": _num(r["measured"]), "fitted": _num(r["fitted"]),
-                     "sigma": _num(r["sigma"], 3), "residual / sigma": _num(z, 3),
-                     "fitted - measured": _pct(r["fitted"], r["measured"])})
+        rows.append({"trial": esc(r["trial"]),
+                     "quantity": esc(quantity_label(r)),
+                     "measured": num(r["measured"]), "fitted": num(r["fitted"]),
+                     "sigma": num(r["sigma"], 3), "residual / sigma": num(z, 3),
+                     "fitted - measured": percent_change(r["fitted"], r["measured"])})
         classes.append("bad" if z is not None and abs(z) > 3 else "")
-    text = _table(rows, ["trial", "quantity", "measured", "fitted", "sigma", "residual / sigma",
+    text = table(rows, ["trial", "quantity", "measured", "fitted", "sigma", "residual / sigma",
                          "fitted - measured"], classes)
     beyond = [r for r in res if r.get("z") is not None and abs(r["z"]) > 3]
     text += (f"<p class='bad'>{len(beyond)} residual(s) beyond 3 sigma.</p>" if beyond else
@@ -245,15 +206,15 @@ def _parameters(rec):
         lo95 = hi95 = None
         if sd is not None:
             lo95, hi95 = d["value"] - 1.96 * sd, d["value"] + 1.96 * sd
-        rows.append({"parameter": _esc(n), "unit": _esc(d.get("unit")),
-                     "prior": f"{_num(d['prior']['mean'])} &plusmn; {_num(d['prior']['std'], 3)}",
-                     "fitted": _num(d["value"]),
-                     "std": _num(sd, 3) if sd is not None else "(at bound)",
-                     "95 % interval": f"[{_num(lo95)}, {_num(hi95)}]" if sd is not None else "",
-                     "bounds": _esc(d.get("bounds")),
+        rows.append({"parameter": esc(n), "unit": esc(d.get("unit")),
+                     "prior": f"{num(d['prior']['mean'])} &plusmn; {num(d['prior']['std'], 3)}",
+                     "fitted": num(d["value"]),
+                     "std": num(sd, 3) if sd is not None else "(at bound)",
+                     "95 % interval": f"[{num(lo95)}, {num(hi95)}]" if sd is not None else "",
+                     "bounds": esc(d.get("bounds")),
                      "note": "at a bound" if d.get("at_bound") else ""})
         classes.append("bad" if d.get("at_bound") else "")
-    return _table(rows, ["parameter", "unit", "prior", "fitted", "std", "95 % interval",
+    return table(rows, ["parameter", "unit", "prior", "fitted", "std", "95 % interval",
                          "bounds", "note"], classes)
 
 
@@ -262,30 +223,30 @@ def _identifiability(rec):
     ident = rec.get("identifiability", {})
     und = ident.get("unidentifiable", [])
     sv = ident.get("singular_values", [])
-    text = (f"<p>Singular values of the whitened data Jacobian ({_esc(ident.get('units', ''))}): "
-            f"{', '.join(_num(s, 3) for s in sv)}. Threshold {_num(ident.get('threshold'))}.</p>")
-    text += ("<p class='bad'>Not determined by the data: " + _esc(", ".join(und)) + "</p>" if und
+    text = (f"<p>Singular values of the whitened data Jacobian ({esc(ident.get('units', ''))}): "
+            f"{', '.join(num(s, 3) for s in sv)}. Threshold {num(ident.get('threshold'))}.</p>")
+    text += ("<p class='bad'>Not determined by the data: " + esc(", ".join(und)) + "</p>" if und
              else "<p class='ok'>Every free parameter is determined by the data.</p>")
     return text
 
 
 def _provenance(rec):
     """Command, trial file, versions, notes and the trial file's sources."""
-    prov = [("command", _esc(rec.get("command", ""))),
-            ("trial file", _esc(rec.get("trialset_file", ""))),
-            ("versions", _esc(json.dumps(rec.get("versions", {})))),
-            ("notes", "<br>".join(_esc(n) for n in rec.get("notes", [])))]
+    prov = [("command", esc(rec.get("command", ""))),
+            ("trial file", esc(rec.get("trialset_file", ""))),
+            ("versions", esc(json.dumps(rec.get("versions", {})))),
+            ("notes", "<br>".join(esc(n) for n in rec.get("notes", [])))]
     sources = rec.get("sources") or {}
-    prov += [(f"source {k}", _esc(v)) for k, v in sources.items()]
-    return _table([{"item": a, "value": b} for a, b in prov], ["item", "value"])
+    prov += [(f"source {k}", esc(v)) for k, v in sources.items()]
+    return table([{"item": a, "value": b} for a, b in prov], ["item", "value"])
 
 
 def _page(rec, sections):
     """The HTML page of the (title, html) sections."""
-    body = "".join(f"<h2>{_esc(t)}</h2>{c}" for t, c in sections)
+    body = "".join(f"<h2>{esc(t)}</h2>{c}" for t, c in sections)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
-<title>shipident fit report: {_esc(rec.get('trialset'))}</title>
+<title>shipident fit report: {esc(rec.get('trialset'))}</title>
 <style>
 body {{ font-family: sans-serif; margin: 2em; max-width: 1100px; }}
 table {{ border-collapse: collapse; margin: 0.5em 0 1em 0; font-size: 0.85em; }}
@@ -305,184 +266,8 @@ window.addEventListener("load", function () {{
   document.body.setAttribute("data-images-total", document.images.length);
 }});
 </script></head><body>
-<h1>Fit report: {_esc(rec.get('trialset'))} ({_esc(rec.get('ship'))})</h1>
+<h1>Fit report: {esc(rec.get('trialset'))} ({esc(rec.get('ship'))})</h1>
 {body}
 </body></html>
 """
 
-
-def _img(fig):
-    name, b64 = fig
-    return f'<p><img alt="{_esc(name)}" src="data:image/png;base64,{b64}"></p>'
-
-
-def _study_sections(data):
-    """Sections for the studies of the fit directory (`shipident study`): leave-one-out and
-    particulars sensitivity; a study not run, or unreadable, says so in its section."""
-    out = []
-    for title, rec, command, render in (
-            ("Leave-one-trial-out", data.loo, "shipident study loo", _loo_section),
-            ("Sensitivity to assumed particulars", data.particulars,
-             "shipident study particulars", _particulars_section)):
-        if rec is None:
-            text = f"<p>Not run (<code>{command}</code>).</p>"
-        elif "error" in rec:
-            text = f"<p class='bad'>{_esc(rec['error'])}</p>"
-        else:
-            text = render(rec)
-        out.append((title, text))
-    return out
-
-
-def _loo_section(loo):
-    s = loo["summary"]
-    text = (f"<p>Each of {s['trials']} fitted trials left out in turn, the rest refitted "
-            f"with the same options, the left-out trial predicted: z = (measured - "
-            f"predicted) / sqrt(sigma<sup>2</sup> + std<sup>2</sup>). {s['values']} values, "
-            f"rms z {_num(s['rms_z'], 3)}, max |z| {_num(s['max_abs_z'], 3)}, "
-            f"<b>{s['beyond']} beyond {s['z_fail']:g}</b>.</p>")
-    if s["failed_refits"]:
-        text += ("<p class='bad'>Refits that failed (not predicted): "
-                 + _esc(", ".join(s["failed_refits"])) + "</p>")
-    rows, classes = [], []
-    for r in loo["predictions"]:
-        rows.append({"left out": _esc(r["trial"]),
-                     "quantity": _esc(_quantity(r)),
-                     "measured": _num(r["measured"]), "sigma": _num(r["sigma"], 3),
-                     "predicted": _num(r["predicted"]), "std": _num(r["std"], 3),
-                     "z": _num(r["z"], 3)})
-        classes.append("bad" if r["z"] is not None and abs(r["z"]) > s["z_fail"] else "")
-    text += _table(rows, ["left out", "quantity", "measured", "sigma", "predicted", "std",
-                          "z"], classes)
-    rows = [{"left out": _esc(r["left_out"]), "success": _esc(r.get("success")),
-             "chi2": _num(r.get("chi2")), "effective dof": _num(r.get("dof_effective")),
-             "start": _esc(r.get("start", "")),
-             "note": _esc(r.get("error", ""))} for r in loo["refits"]]
-    text += _table(rows, ["left out", "success", "chi2", "effective dof", "start", "note"])
-    return text
-
-
-def _particulars_section(par):
-    step = par["step_pct"]
-    text = (f"<p>Each particular scaled by 1 &minus;/+ {step:g} % in a variant of the trial "
-            f"file (ship, empirical estimates and targets in units of L rebuilt from it), "
-            f"then refitted. A change larger than the nominal std means the assumption "
-            f"matters more than the data's uncertainty.</p>")
-    rows = [{"particular": _esc(r["particular"] or "nominal"), "factor": _num(r["factor"], 3),
-             "success": _esc(r.get("success")), "chi2": _num(r.get("chi2")),
-             "start": _esc(r.get("start", "")),
-             "note": _esc(r.get("error", ""))} for r in par["runs"]]
-    text += _table(rows, ["particular", "factor", "success", "chi2", "start", "note"],
-                   ["" if r.get("success") else "bad" for r in par["runs"]])
-
-    def pct(x):
-        return "" if x is None else f"{100 * x:+.1f} %"
-
-    rows = [{"particular": _esc(c["particular"]), "parameter": _esc(c["parameter"]),
-             "nominal": _num(c["nominal"]), "nominal std": _num(c["nominal_std"], 3),
-             f"-{step:g} %": pct(c["minus_rel"]), f"+{step:g} %": pct(c["plus_rel"]),
-             "-step / std": _num(c["minus_sigmas"], 3), "+step / std": _num(c["plus_sigmas"], 3)}
-            for c in par["changes"]]
-    classes = ["bad" if any(c[k] is not None and abs(c[k]) > 1
-                            for k in ("minus_sigmas", "plus_sigmas")) else ""
-               for c in par["changes"]]
-    text += _table(rows, ["particular", "parameter", "nominal", "nominal std", f"-{step:g} %",
-                          f"+{step:g} %", "-step / std", "+step / std"], classes)
-    return text
-
-
-def _band(a, b):
-    return f"[{_num(a - b)}, {_num(a + b)}]" if b is not None else ""
-
-
-def _trajectories(data, embed):
-    """One figure per fitted trial: the fitted model's track and time histories."""
-    parts = []
-    for t in data.fitted:
-        if t.error is not None:
-            parts.append(f"<p class='bad'>{_esc(t.id)}: {_esc(t.error)}</p>")
-            continue
-        parts.append(f"<h3>{_esc(t.id)}: {_esc(t.manoeuvre)}</h3>"
-                     + embed(trial_figure(t.result, t.measured), f"trial_{t.id}.png"))
-    return "".join(parts)
-
-
-def _predictions(data):
-    """The fitted trials predicted with +/- 1 sigma, beside the measured value."""
-    rows = [{"trial": _esc(t.id), "quantity": _esc(p.quantity), "predicted": _num(p.value),
-             "std": _num(p.std, 3), "band": _band(p.value, p.std),
-             "measured": _num(p.file[0][0] if p.file else None)}
-            for t in data.fitted for p in t.values]
-    return _table(rows, ["trial", "quantity", "predicted", "std", "band", "measured"])
-
-
-def _offdesign(data, rec):
-    """Every trial of the set the fit did not use (other cases, other kinds of record, trials
-    with nothing measured: the off-design cases), predicted with +/- 1 sigma; then, for a set
-    with cases, each case's change from the fitted case beside the file's."""
-    rows, classes = [], []
-    for t in data.offdesign:
-        if t.error is not None:
-            rows.append({"trial": _esc(t.id), "case": _esc(t.case), "manoeuvre": _esc(t.manoeuvre),
-                         "quantity": "", "predicted": "FAILED", "note": _esc(t.error)})
-            classes.append("bad")
-            continue
-        for p in t.values:
-            rows.append({"trial": _esc(t.id), "case": _esc(t.case),
-                         "manoeuvre": _esc(f"{t.manoeuvre} {t.conditions}".strip()),
-                         "quantity": _esc(p.quantity), "predicted": _num(p.value),
-                         "std": _num(p.std, 3), "band": _band(p.value, p.std),
-                         "file": "<br>".join(f"{_num(v)} ({_esc(kind)})" for v, kind in p.file),
-                         "model - file": "<br>".join(
-                             _pct(p.value, v) for v, _ in p.file if v),
-                         "note": _esc("; ".join(t.notes))})
-            classes.append("")
-    if not rows:
-        return "<p>Every trial of the set was fitted: no off-design predictions.</p>"
-    text = ("<h3>Trials not fitted (off-design, other cases, other kinds of record)</h3>"
-            "<p>Predicted with the fitted model; for another case each fitted value is carried "
-            "over as its ratio to the fitted case's prior. Values in the file are shown with "
-            "their kind; a note flags a model outside its range.</p>"
-            + _table(rows, ["trial", "case", "manoeuvre", "quantity", "predicted", "std", "band",
-                            "file", "model - file", "note"], classes))
-    return text + _case_changes(data, rec)
-
-
-def _case_changes(data, rec):
-    """Each other case's change from the fitted case, model beside file (HERSO's retrofits:
-    seed 002 Tables 3-4), scored as `shipident.compare.case_changes` defines."""
-    changes = data.case_changes
-    if not changes:
-        return ""
-    rows = [{"case": _esc(c["case"]), "trial": _esc(c["trial"]), "quantity": _esc(c["quantity"]),
-             "file change": f"{100 * c['file_change']:+.1f} %",
-             "model change": f"{100 * c['model_change']:+.1f} %",
-             "target": "" if c["met"] is None else ("met" if c["met"] else "MISSED")}
-            for c in changes]
-    scored = [c for c in changes if c["met"] is not None]
-    met = sum(c["met"] for c in scored)
-    return (f"<h3>Changes from case {_esc(rec.get('case'))}</h3><p>Model change = predicted in "
-            f"the case over fitted in case {_esc(rec.get('case'))}; file change likewise from "
-            f"the trial file. A file change beyond {100 * data.change_significant:g} % in "
-            f"{_esc(', '.join(data.change_scored))} is met when the model has its sign and is "
-            f"within +/-{100 * data.change_tolerance:g} % of its size: "
-            f"<b>{met} of {len(scored)} met</b>.</p>"
-            + _table(rows, ["case", "trial", "quantity", "file change", "model change", "target"],
-                     ["bad" if c["met"] is False else "" for c in changes]))
-
-
-def _imo(imo):
-    """The IMO MSC.137(76) criteria of the fitted model at the service speed."""
-    if imo is None:
-        return "<p class='bad'>No IMO check in the report's data.</p>"
-    rows = [{"criterion": _esc(r["criterion"]), "spec": _esc(r["spec"]),
-             "value": _num(r["value"]), "limit": _num(r["limit"]), "unit": _esc(r["unit"]),
-             "margin": _num(r["margin"]), "passed": "yes" if r["passed"] else "NO",
-             "note": _esc(r.get("note", ""))} for r in imo.rows]
-    app = imo.applicability
-    return (f"<p>Applicability: {_esc(app.get('reason'))} "
-            f"(applies: {_esc(app.get('applies'))}). Test speed: the ship's service speed "
-            f"{imo.speed:.3g} m/s.</p>"
-            + _table(rows, ["criterion", "spec", "value", "limit", "unit", "margin", "passed",
-                            "note"])
-            + "".join(f"<p class='bad'>{_esc(n)}</p>" for n in imo.notes))

@@ -193,8 +193,9 @@ def test_report_states_why_nothing_was_simulated(prepared, tmp_path):
 
 
 def test_the_report_modules_import_no_simulation():
-    """report.py, report_figures.py and plots.py import nothing that simulates or loads; the
-    compute step (report_data) is imported by write_report only when it is given no data."""
+    """The rendering modules (report, report_sections, report_html, report_figures, plots)
+    import nothing that simulates or loads; the compute step (report_data) is imported by
+    write_report only when it is given no data."""
     import ast
     from pathlib import Path
 
@@ -203,7 +204,8 @@ def test_the_report_modules_import_no_simulation():
     heavy = {"simulation", "predict", "ships", "trials", "fit", "compare", "studies", "imo",
              "api", "models"}
     root = Path(shipident.__file__).parent
-    for name in ("report.py", "report_figures.py", "plots.py"):
+    for name in ("report.py", "report_sections.py", "report_html.py", "report_figures.py",
+                 "plots.py"):
         tree = ast.parse((root / name).read_text())
         modules = set()  # every import anywhere in the file, functions included
         for node in ast.walk(tree):
