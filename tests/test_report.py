@@ -201,8 +201,8 @@ def test_the_report_modules_import_no_simulation():
 
     import shipident
 
-    heavy = {"simulation", "predict", "ships", "trials", "fit", "compare", "studies", "imo",
-             "api", "models"}
+    heavy = {"simulation", "predict", "ships", "trials", "fit", "identification", "compare",
+             "studies", "imo", "api", "models"}
     root = Path(shipident.__file__).parent
     for name in ("report.py", "report_sections.py", "report_html.py", "report_figures.py",
                  "plots.py"):
