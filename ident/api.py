@@ -2,7 +2,7 @@
 
 Each function here is a thin, typed front for the layer that does the work: ships from
 `shipident.ships`, simulation from `shipident.simulation`, synthetic trial files from
-`shipident.synth`.
+`shipident.synth`, fits from `shipident.identification` (`fit`, `load_fit`, `FitResult`).
 """
 
 from __future__ import annotations
@@ -12,13 +12,20 @@ from pathlib import Path
 
 from .conditions import KEYS as CONDITION_KEYS
 from .errors import UserError
+from .identification.fitting import fit as _fit
+from .identification.result import FitResult
 from .models.ship import Ship
+from .predict import load_fit as _read_fit
 from .ships import build_ship_from
 from .ships import load_ship as _load_builtin
 from .simulation import SimulationResult
 from .simulation import simulate as _simulate
 from .synth import synth_trialset, write_synth
-from .trials import load_trialset
+from .trials import TrialSet, load_trialset
+
+#: The keywords `fit` accepts besides free, kinds and prior_weight.
+FIT_OPTIONS = ("only", "exclude", "case", "start", "quiet", "convex_start", "ship", "forward",
+               "ipopt", "least_squares", "polish_options")
 
 
 def load_ship(name_or_file: str | Path, case: int | None = None) -> Ship:
@@ -114,3 +121,51 @@ def synth(ship: str | Path, manoeuvres: Sequence[str], overrides: Mapping[str, f
     if out is not None:
         write_synth(doc, str(out))
     return doc
+
+
+def fit(trialset: str | Path | TrialSet, free: Sequence[str] | None = None,
+        kinds: Sequence[str] | None = None, prior_weight: float = 1.0, **options) -> FitResult:
+    """Fit free model parameters to a trial set (MAP, direct multiple shooting).
+
+    Parameters
+    ----------
+    trialset : str, Path or TrialSet
+        A trial set's name, a trial file or a loaded TrialSet.
+    free : sequence of str, optional
+        The free parameters (default: the file's ``fit.free``).
+    kinds : sequence of str, optional
+        Record kinds to fit: sea_trial, simulation, estimate (default the file's
+        ``fit.kinds``, else sea_trial).
+    prior_weight : float
+        Multiplies the prior term; 0 switches it off.
+    **options
+        ``only``, ``exclude`` (trial ids), ``case``, ``start`` ({name: value}), ``quiet``,
+        ``convex_start``, ``ship`` (a Ship to use), ``forward`` (trial ids fitted by forward
+        simulation), ``ipopt`` / ``least_squares`` / ``polish_options`` (the solvers' option
+        dataclasses, shipident.identification.solvers). An unknown keyword is a UserError
+        naming it.
+
+    Returns
+    -------
+    FitResult
+        ``.parameters[name].value`` / ``.std``, ``.success``, ``.chi2``, ``.dof_effective``,
+        ``.to_pandas()``, ``.plot()``, ``.save(dir)``, ``.predict(spec, **conditions)``.
+    """
+    unknown = sorted(set(options) - set(FIT_OPTIONS))
+    if unknown:
+        raise UserError(f"fit: unknown option {unknown[0]!r}; known: free, kinds, "
+                        f"prior_weight, {', '.join(FIT_OPTIONS)}")
+    if isinstance(trialset, Path):
+        trialset = str(trialset)
+    return _fit(trialset, free=free, kinds=kinds, prior_weight=prior_weight, **options)
+
+
+def load_fit(fit_dir: str | Path) -> FitResult:
+    """The fit saved in a directory (DIR/fit.json) or a fit.json file.
+
+    Raises
+    ------
+    UserError
+        If the file is absent, unreadable, not a fit, or records a fit that did not succeed.
+    """
+    return FitResult.from_json(_read_fit(str(fit_dir)))

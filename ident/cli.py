@@ -238,7 +238,7 @@ def cmd_fit(args):
     import os
 
     from .errors import SolveError
-    from .fit import fit, write_fit
+    from .fit import fit
 
     command = _command(args)
     try:
@@ -249,7 +249,7 @@ def cmd_fit(args):
         raise
     result.command = command
     if args.out:
-        path = write_fit(result, args.out)
+        path = result.save(args.out)
         if not args.json:
             print(f"wrote {path}")
         from .report import write_report
@@ -267,7 +267,8 @@ def cmd_fit(args):
         raise VerificationError(
             f"the fit converged but its re-simulation disagrees with the NLP (max relative "
             f"difference {result.verification['max_rel_diff']:.3g}); it is unverified"
-            + (f"; {os.path.join(args.out, 'fit.json')} records success: false" if args.out else ""))
+            + (f"; {os.path.join(args.out, 'fit.json')} records success: false"
+               if args.out else ""))
     return 0
 
 
@@ -286,17 +287,19 @@ def _write_failure(args, exc):
 
 def _print_fit(result):
     s = result.solver
-    print(f"fit of {result.trialset} ({result.ship}): {s['status']}, {s['iterations']} "
-          f"iterations, {s['wall_s']:.1f} s; chi2 = {result.chi2:.4g}, effective dof = "
-          f"{result.dof_effective:.3g}; verification {'ok' if result.verification['ok'] else 'FAILED'} "
+    print(f"fit of {result.trialset} ({result.ship}): {s.status}, {s.iterations} "
+          f"iterations, {s.wall_s:.1f} s; chi2 = {result.chi2:.4g}, effective dof = "
+          f"{result.dof_effective:.3g}; verification "
+          f"{'ok' if result.verification['ok'] else 'FAILED'} "
           f"(max rel diff {result.verification['max_rel_diff']:.2g})")
     rows = []
     for name, d in result.parameters.items():
-        rows.append({"parameter": name, "value": _fmt(d["value"]), "std": _fmt(d["std"], 3),
-                     "unit": d["unit"], "prior": f"{d['prior']['mean']:.4g} +- {d['prior']['std']:.3g}",
-                     "at_bound": "yes" if d["at_bound"] else ""})
+        rows.append({"parameter": name, "value": _fmt(d.value), "std": _fmt(d.std, 3),
+                     "unit": d.unit, "prior": f"{d.prior_mean:.4g} +- {d.prior_std:.3g}",
+                     "at_bound": "yes" if d.at_bound else ""})
     _table(rows, ["parameter", "value", "std", "unit", "prior", "at_bound"])
-    rows = [{"trial": r["trial"], "quantity": r["quantity"] + (f"[{r['index']}]" if r["index"] else ""),
+    rows = [{"trial": r["trial"],
+             "quantity": r["quantity"] + (f"[{r['index']}]" if r["index"] else ""),
              "measured": _fmt(r["measured"]), "fitted": _fmt(r["fitted"]),
              "sigma": _fmt(r["sigma"], 3), "z": f"{r['z']:+.2f}"} for r in result.residuals]
     _table(rows, ["trial", "quantity", "measured", "fitted", "sigma", "z"])
@@ -484,7 +487,8 @@ def cmd_report(args):
 def add_fit_options(p):
     """The options `fit` and `study` share."""
     p.add_argument("trialset", help="trial set name or trial YAML file")
-    p.add_argument("--free", metavar="NAME,...", help="free parameters (default: the file's fit.free)")
+    p.add_argument("--free", metavar="NAME,...",
+                   help="free parameters (default: the file's fit.free)")
     p.add_argument("--prior-weight", dest="prior_weight", metavar="W",
                    help="multiplies the prior term; 0 switches it off (default 1)")
     p.add_argument("--only", metavar="TRIAL,...")

@@ -1,31 +1,46 @@
 """Prediction with a fitted model: any manoeuvre and conditions, with +/- 1 sigma from the fit's
 covariance, linearised (central differences of the forward simulator along each free
-parameter, then sqrt(g^T C g)) or by sampling the fitted Gaussian (`samples`)."""
+parameter, then sqrt(g^T C g)) or by sampling the fitted Gaussian (`samples`).
+
+Holds the fit.json reader (`load_fit`: the record as a dict), `FittedModel` (a ship with a
+fit's values and covariance, from that dict), `Prediction` (what `FitResult.predict` returns:
+`Metric` value and std per metric) and `predictor_for` (`compare --fit`).
+"""
+
+from __future__ import annotations
 
 import json
 import math
 import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from .conditions import KEYS as CONDITION_KEYS
 from .errors import ShipidentError, UserError
-from .fit import sign_changes
-from .simulation import simulate
+from .identification.finite import partial
+from .identification.verification import sign_changes
+from .simulation import SimulationResult, simulate
 
 FD_STEP = 1e-3  # central-difference step, in units of each parameter's posterior std
 
 
-def load_fit(fit_dir):
-    """The fit.json record of a fit directory (UserError if absent, unreadable or failed)."""
+def load_fit(fit_dir, require_success=True):
+    """The fit.json record of a fit directory (UserError if absent, unreadable or failed;
+    with require_success=False a fit whose solver did not succeed is returned, for its
+    report)."""
     path = os.path.join(fit_dir, "fit.json") if os.path.isdir(fit_dir) else fit_dir
     try:
         with open(path, encoding="utf-8") as fh:
             rec = json.load(fh)
     except (OSError, ValueError) as exc:
         raise UserError(f"{path}: cannot read a fit ({exc.__class__.__name__})") from None
+    if isinstance(rec, dict) and "parameters" not in rec and "error" in rec:
+        raise UserError(f"{path}: records a failed fit ({rec['error']}); it has no values")
     if not isinstance(rec, dict) or "parameters" not in rec or "free" not in rec:
         raise UserError(f"{path}: not a fit.json (no parameters/free)")
-    if not rec.get("solver", {}).get("success"):
+    if require_success and not rec.get("solver", {}).get("success"):
         raise UserError(f"{path}: the fit did not succeed (solver.success is false); "
                         "predictions from it would not be trustworthy")
     rec["_path"] = path
@@ -102,26 +117,32 @@ class FittedModel:
                 raise UserError("sampling: fewer than two draws could be simulated")
             return {k: _spread(v, [o.get(k) for o in outs]) for k, v in m0.items()}, nominal
         grads = {k: [] for k in m0}
+        # every metric as a vector of its nominal length (NaN where a run has fewer), so that
+        # a difference of two runs is one vector difference
+        ends = np.cumsum([0] + [np.size(v) for v in m0.values()])
+        slices = {k: slice(a, b) for k, a, b in zip(m0, ends[:-1], ends[1:])}
+
+        def flat(theta):
+            m = simulate(self._ship(theta, overrides), manoeuvre, conditions=conditions).metrics
+            out = np.full(ends[-1], np.nan)
+            for k, v in m0.items():
+                a = np.atleast_1d(m.get(k, np.nan))
+                n = min(len(a), np.size(v))
+                out[slices[k].start:slices[k].start + n] = a[:n]
+            return out
+
         for j, sd in enumerate(self.std):
             if not sd > 0:
                 for k in m0:
                     grads[k].append(np.zeros(np.size(m0[k])))
                 continue
-            d = FD_STEP * sd
-            up, dn = self.values.copy(), self.values.copy()
-            up[j] += d
-            dn[j] -= d
-            mu = simulate(self._ship(up, overrides), manoeuvre, conditions=conditions).metrics
-            md = simulate(self._ship(dn, overrides), manoeuvre, conditions=conditions).metrics
+            g = partial(flat, self.values, j, FD_STEP * sd)
             for k in m0:
-                a, b = np.atleast_1d(mu.get(k, np.nan)), np.atleast_1d(md.get(k, np.nan))
-                n = min(len(a), len(b), np.size(m0[k]))
-                g = np.full(np.size(m0[k]), np.nan)
-                g[:n] = (a[:n] - b[:n]) / (2 * d)
-                grads[k].append(g)
+                grads[k].append(g[slices[k]])
         out = {}
         for k, v in m0.items():
-            G = np.array(grads[k]).reshape(len(self.free), -1) if self.free else np.zeros((0, np.size(v)))
+            G = (np.array(grads[k]).reshape(len(self.free), -1) if self.free
+                 else np.zeros((0, np.size(v))))
             var = np.einsum("ik,ij,jk->k", G, self.cov, G) if self.free else np.zeros(np.size(v))
             sd = np.sqrt(np.clip(var, 0, None))
             if isinstance(v, list):
@@ -152,3 +173,45 @@ def predictor_for(rec, ts, samples=None):
         return models[trial.case].predict(trial.spec, trial.conditions, samples=samples)[0]
 
     return predict
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One predicted metric: value and its std (lists for list metrics; std None where it
+    cannot be estimated), in the registry's unit."""
+
+    value: float | list
+    std: float | list | None
+
+
+@dataclass
+class Prediction:
+    """A manoeuvre predicted with a fitted model.
+
+    Attributes
+    ----------
+    metrics : dict
+        {registry name: Metric}.
+    notes : list of str
+        The nominal run's notes (and the fit's sign-change warning, if any).
+    result : SimulationResult
+        The nominal run (``.to_pandas()``, ``.plot()``).
+    """
+
+    metrics: dict
+    notes: list = field(default_factory=list)
+    result: SimulationResult | None = None
+
+    @classmethod
+    def of(cls, model: FittedModel, spec: str, conditions: Mapping | None = None,
+           overrides: Mapping[str, float] | None = None,
+           samples: int | None = None) -> Prediction:
+        """`model.predict` of `spec` as a Prediction; UserError for an unknown condition."""
+        conditions = dict(conditions or {})
+        unknown = sorted(set(conditions) - set(CONDITION_KEYS))
+        if unknown:
+            raise UserError(f"unknown condition {unknown[0]!r}; known: "
+                            f"{', '.join(CONDITION_KEYS)}")
+        out, nominal = model.predict(spec, conditions, overrides, samples=samples)
+        return cls({k: Metric(v, sd) for k, (v, sd) in out.items()}, list(nominal.notes),
+                   nominal)

@@ -114,11 +114,11 @@ def leave_one_out(trialset, free=None, prior_weight=1.0, case=None, kinds=None, 
             continue
         rec = res.to_json()
         entry.update(success=res.success, chi2=res.chi2, dof_effective=res.dof_effective,
-                     iterations=res.solver.get("iterations"), values=res.values(),
+                     iterations=res.solver.iterations, values=res.values(),
                      verification_ok=bool(res.verification.get("ok")))
         if not res.success:
-            entry["error"] = "refit converged but did not verify" if res.solver.get(
-                "converged") else f"solver status {res.solver.get('status')}"
+            entry["error"] = ("refit converged but did not verify" if res.solver.converged
+                              else f"solver status {res.solver.status}")
             refits.append(entry)
             if progress:
                 progress(f"without {tid}: refit did not succeed ({entry['error']})")
@@ -182,11 +182,11 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
     """Fit at the nominal particulars and with each of `vary` scaled by 1 -/+ step_pct/100.
 
     vary: particular names of the trial file (e.g. Lpp_m, displacement_t); out_dir: where the
-    variant trial files are written (out_dir/variants/PARTICULAR_STEP/NAME.yaml, kept for provenance; a temporary
-    directory if None). Returns a JSON-ready dict: `runs` (nominal first; each with the
-    particular, its factor, success, chi2, and the fitted value and std of every free
-    parameter) and `changes` (per particular and parameter: the relative change of the fitted
-    value per +/- step, and the change in units of the nominal std).
+    variant trial files are written (out_dir/variants/PARTICULAR_STEP/NAME.yaml, kept for
+    provenance; a temporary directory if None). Returns a JSON-ready dict: `runs` (nominal
+    first; each with the particular, its factor, success, chi2, and the fitted value and std
+    of every free parameter) and `changes` (per particular and parameter: the relative change
+    of the fitted value per +/- step, and the change in units of the nominal std).
     """
     import tempfile
 
@@ -207,7 +207,8 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
         raw = yaml.safe_load(fh)
     options = {"free": free, "prior_weight": prior_weight, "case": case, "kinds": kinds,
                "only": only, "exclude": exclude}
-    var_dir = os.path.join(out_dir, "variants") if out_dir else tempfile.mkdtemp(prefix="shipident-")
+    var_dir = (os.path.join(out_dir, "variants") if out_dir
+               else tempfile.mkdtemp(prefix="shipident-"))
     os.makedirs(var_dir, exist_ok=True)
 
     def nominal():
@@ -231,7 +232,7 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
                 progress(f"{particular or 'nominal'} x{factor:.3g}: FAILED: {exc}")
             return entry
         entry.update(success=res.success, chi2=res.chi2, dof_effective=res.dof_effective,
-                     parameters={n: {"value": d["value"], "std": d["std"]}
+                     parameters={n: {"value": d.value, "std": d.std}
                                  for n, d in res.parameters.items()})
         if progress:
             progress(f"{particular or 'nominal'} x{factor:.3g}: "

@@ -1,6 +1,7 @@
 """Identification by multiple shooting: synthetic-twin recovery, statistical consistency of the
 covariance, a Froude-dependent derivative, NLP gradients, and the failure exits."""
 
+import dataclasses
 import json
 
 import casadi as ca
@@ -8,10 +9,20 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-import shipident.fit as F
 from shipident.cli import main
+from shipident.errors import UserError
 from shipident.fit import convex_step, fit, forward_objective, priors_for, select_data
+from shipident.identification import fitting, verification
+from shipident.identification.forward import FORWARD_FD_STEP, ForwardTrial
+from shipident.identification.multiple_shooting import ShootingNLP
+from shipident.identification.problem import Problem
+from shipident.identification.solvers import ipopt, polish
+from shipident.identification.solvers.ipopt import IpoptOptions
+from shipident.identification.solvers.polish import PolishOptions, bounded_newton_step
+from shipident.identification.space import ParameterSpace
 from shipident.ships import build_ship, load_ship
+from shipident.shooting import prepare_trial
+from shipident.simulation import simulate
 from shipident.synth import synth_trialset, write_synth
 from shipident.trials import load_trialset
 
@@ -41,7 +52,7 @@ def twin_file(tmp_path_factory, truth):
 
 def test_synthetic_twin_recovers_the_truth(twin_file, truth):
     res = fit(twin_file, free=FREE, prior_weight=0.0, kinds=["simulation"])
-    assert res.success and res.solver["status"] == "Solve_Succeeded"
+    assert res.success and res.solver.status == "Solve_Succeeded"
     for name in FREE:
         # 0.1 % (issue); the floor is the forward simulator's own step error in the data
         assert res.values()[name] == pytest.approx(truth[name], rel=1e-3), name
@@ -88,9 +99,9 @@ def test_nlp_gradient_matches_finite_differences(twin_file, ship):
     ts = load_trialset(twin_file)
     trials = [ts.trial("zigzag_10_10_3")]
     data, _ = select_data(ts, trials, ("simulation",))
-    priors = priors_for(ship, ["N_r", "Y_v"])
-    shoots = [F.prepare_trial(ship, t, ship.params.values) for t in trials]
-    nlp = F._NLP(ship, shoots, ["N_r", "Y_v"], priors, data, 1.0)
+    space = ParameterSpace.of(ship, ["N_r", "Y_v"], priors_for(ship, ["N_r", "Y_v"]))
+    shoots = [prepare_trial(ship, t, ship.params.values) for t in trials]
+    nlp = ShootingNLP(Problem(ship, space, data, 1.0, shoots))
     f = ca.Function("f", [nlp.w], [ca.sumsqr(nlp.r)])
     grad = ca.Function("g", [nlp.w], [ca.gradient(ca.sumsqr(nlp.r), nlp.w)])
     w0 = nlp.initial_guess(np.array([0.3, -0.2]))
@@ -118,13 +129,14 @@ def test_assembled_constraint_jacobian_matches_casadi(tmp_path, ship, track):
     ts = load_trialset(write_synth(doc, str(tmp_path / "mixed.yaml")))
     data, _ = select_data(ts, ts.trials, ("simulation",))
     free = ["N_r", "Y_v", "R_0"]
-    shoots = [F.prepare_trial(ship, t, ship.params.values) for t in ts.trials]
-    nlp = F._NLP(ship, shoots, free, priors_for(ship, free), data, 1.0)
+    shoots = [prepare_trial(ship, t, ship.params.values) for t in ts.trials]
+    space = ParameterSpace.of(ship, free, priors_for(ship, free))
+    nlp = ShootingNLP(Problem(ship, space, data, 1.0, shoots))
     assert {"u0", "n", "uf"} <= set(nlp.kinds)
     assert nlp.nxa == len(ship.state_names) + track
     w = nlp.initial_guess(np.array([0.3, -0.2, 0.1]))
     w = w + 1e-3 * np.random.default_rng(0).normal(size=w.size)  # off the guess, nodes too
-    g, ours = nlp._jac_g()(w, [])
+    g, ours = nlp.g_function()(w, [])
     g_ref, ref = ca.Function("ref", [nlp.w], [nlp.g, ca.jacobian(nlp.g, nlp.w)])(w)
     assert np.allclose(np.asarray(g), np.asarray(g_ref), rtol=1e-12, atol=1e-12)
     assert ours.sparsity() == ref.sparsity()
@@ -136,12 +148,14 @@ def test_convex_start_lowers_the_starting_objective(twin_file, ship):
     ts = load_trialset(twin_file)
     data, _ = select_data(ts, ts.trials, ("simulation",))
     priors = priors_for(ship, FREE)
+    space = ParameterSpace.of(ship, FREE, priors)
     z0 = np.zeros(len(FREE))
-    f0, _ = forward_objective(ship, ts.trials, FREE, priors, data, 0.0, z0)
-    z1, info = convex_step(ship, ts.trials, FREE, priors, data, 0.0, z0)
-    f1, _ = forward_objective(ship, ts.trials, FREE, priors, data, 0.0, z1)
+    f0, _ = forward_objective(ship, ts.trials, space, data, 0.0, z0)
+    z1, info = convex_step(ship, ts.trials, space, data, 0.0, z0)
+    f1, _ = forward_objective(ship, ts.trials, space, data, 0.0, z1)
     assert f1 < 0.5 * f0
-    assert info["objective_before"] == pytest.approx(f0) and info["objective_after"] == pytest.approx(f1)
+    assert info["objective_before"] == pytest.approx(f0)
+    assert info["objective_after"] == pytest.approx(f1)
     # the step respects the physical signs (bounds): Y_v <= 0, m_y >= 0
     theta = {n: priors[n][0] + priors[n][1] * z1[k] for k, n in enumerate(FREE)}
     assert theta["Y_v"] <= 0 and theta["m_y"] >= 0
@@ -163,8 +177,8 @@ def test_failed_solve_exits_2_and_writes_no_success(twin_file, tmp_path, capsys,
     out = tmp_path / "fit"
     out.mkdir()
     (out / "fit.json").write_text(json.dumps({"solver": {"success": True}}))  # a stale success
-    monkeypatch.setattr(F, "SOLVER_OPTIONS", {"ipopt.max_iter": 1})
-    monkeypatch.setattr(F, "POLISH_MAX_STEPS", 0)  # no polish either
+    monkeypatch.setattr(ipopt, "DEFAULTS", IpoptOptions(max_iter=1))
+    monkeypatch.setattr(polish, "DEFAULTS", PolishOptions(max_steps=0))  # no polish either
     code = main(["fit", twin_file, "--free", "N_r,Y_v,N_v", "--kinds", "simulation",
                  "--prior-weight", "0", "--out", str(out)])
     err = capsys.readouterr().err
@@ -174,8 +188,8 @@ def test_failed_solve_exits_2_and_writes_no_success(twin_file, tmp_path, capsys,
 
 
 def test_verification_failure_exits_3(twin_file, tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(F, "VERIFY_REL", 1e-14)
-    monkeypatch.setattr(F, "VERIFY_SIGMA", 1e-14)
+    monkeypatch.setattr(verification, "VERIFY_REL", 1e-14)
+    monkeypatch.setattr(verification, "VERIFY_SIGMA", 1e-14)
     out = tmp_path / "fit"
     code = main(["fit", twin_file, "--free", "N_r", "--kinds", "simulation", "--out", str(out)])
     assert code == 3
@@ -250,20 +264,20 @@ def test_acceleration_is_fitted_with_its_final_speed_free(tmp_path):
     assert ship.params["R_0"].value == 0.022  # the built-in ship is untouched
 
 
-def test_polish_finishes_a_fit_ipopt_stopped_short(twin_file, monkeypatch):
+def test_polish_finishes_a_fit_ipopt_stopped_short(twin_file):
     """IPOPT stopped after 2 iterations; the reduced-space Newton polish must reach the
     minimum the full IPOPT solve reaches, and say that it did."""
     free = ["N_r", "Y_v", "N_v"]
     ref = fit(twin_file, free=free, prior_weight=1.0, kinds=["simulation"])
-    monkeypatch.setattr(F, "SOLVER_OPTIONS", {"ipopt.max_iter": 2})
-    res = fit(twin_file, free=free, prior_weight=1.0, kinds=["simulation"])
-    assert res.success and res.solver["status"] == "Converged_By_Reduced_Newton_Polish"
-    assert res.solver["polish"]["ipopt_status"] == "Maximum_Iterations_Exceeded"
-    assert res.solver["polish"]["decrement"] < F.POLISH_DECREMENT
+    res = fit(twin_file, free=free, prior_weight=1.0, kinds=["simulation"],
+              ipopt=IpoptOptions(max_iter=2))
+    assert res.success and res.solver.status == "Converged_By_Reduced_Newton_Polish"
+    assert res.solver.polish["ipopt_status"] == "Maximum_Iterations_Exceeded"
+    assert res.solver.polish["decrement"] < PolishOptions().decrement
     assert any("reduced-space Newton polish" in n for n in res.notes)
     for n in free:
         # the polish stops at EDM < 1e-4, about 0.014 posterior std from the minimum
-        std = ref.parameters[n]["std"]
+        std = ref.parameters[n].std
         assert abs(res.values()[n] - ref.values()[n]) < 0.02 * std, n
     assert res.chi2 == pytest.approx(ref.chi2, rel=1e-3, abs=1e-6)
 
@@ -279,7 +293,7 @@ def test_bounded_newton_step_is_the_box_constrained_minimum_of_the_quadratic():
     for g in (np.array([0.5, -0.2, 0.3]), np.array([5.0, -1.0, 0.6]),
               np.array([-30.0, 1.0, 9.0])):
         newton = -np.linalg.solve(H, g)
-        dz = F._bounded_newton_step(H, g, z, lo, hi, newton)
+        dz = bounded_newton_step(H, g, z, lo, hi, newton)
         ref = minimize(lambda d, g=g: 0.5 * d @ H @ d + g @ d, np.zeros(3),
                        jac=lambda d, g=g: H @ d + g, bounds=list(zip(lo - z, hi - z)),
                        method="L-BFGS-B", options={"ftol": 1e-14, "gtol": 1e-12}).x
@@ -301,8 +315,8 @@ def test_forward_trial_fits_like_multiple_shooting(twin_file):
     for n in free:
         # the transcriptions differ by discretisation (well below 1e-3 relative: the
         # verification tolerance) and the forward derivatives by O(h^2) at h = 1e-3 std
-        assert abs(ss.values()[n] - ms.values()[n]) < 0.01 * ms.parameters[n]["std"], n
-        assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
+        assert abs(ss.values()[n] - ms.values()[n]) < 0.01 * ms.parameters[n].std, n
+        assert ss.parameters[n].std == pytest.approx(ms.parameters[n].std, rel=0.02)
 
 
 def test_all_forward_fit_is_a_least_squares_problem_with_the_same_answer(twin_file):
@@ -311,11 +325,11 @@ def test_all_forward_fit_is_a_least_squares_problem_with_the_same_answer(twin_fi
     free, only = ["N_r", "Y_v"], ["turn_35_1", "zigzag_20_20_4"]
     ms = fit(twin_file, free=free, kinds=["simulation"], only=only)
     ss = fit(twin_file, free=free, kinds=["simulation"], only=only, forward=only)
-    assert ss.success and ss.solver["method"] == "least_squares"
+    assert ss.success and ss.solver.method == "least_squares"
     assert ss.verification["ok"]
     for n in free:
-        assert abs(ss.values()[n] - ms.values()[n]) < 0.01 * ms.parameters[n]["std"], n
-        assert ss.parameters[n]["std"] == pytest.approx(ms.parameters[n]["std"], rel=0.02)
+        assert abs(ss.values()[n] - ms.values()[n]) < 0.01 * ms.parameters[n].std, n
+        assert ss.parameters[n].std == pytest.approx(ms.parameters[n].std, rel=0.02)
 
 
 def test_the_same_fit_twice_in_one_process_is_the_same(twin_file):
@@ -325,7 +339,7 @@ def test_the_same_fit_twice_in_one_process_is_the_same(twin_file):
     kw = {"free": ["N_r", "Y_v", "N_v"], "kinds": ["simulation"], "prior_weight": 1.0}
     a, b = fit(twin_file, **kw), fit(twin_file, **kw)
     assert a.start["objective_after"] == b.start["objective_after"]
-    assert a.values() == b.values() and a.solver["iterations"] == b.solver["iterations"]
+    assert a.values() == b.values() and a.solver.iterations == b.solver.iterations
 
 
 def test_fit_json_carries_the_trial_files_targets(twin_file):
@@ -343,24 +357,29 @@ def test_least_squares_falls_back_to_trf_where_dogbox_stops_short(twin_file, mon
     trust-region-reflective method from the same start, says so, and reaches the answer."""
     free, only = ["N_r", "Y_v"], ["turn_35_1", "zigzag_20_20_4"]
     ref = fit(twin_file, free=free, kinds=["simulation"], only=only, forward=only)
-    assert ref.solver["algorithm"] == "dogbox"
-    real, calls = F._NLP.polish, []
+    assert ref.solver.algorithm == "dogbox"
+    real, calls = fitting.polish, []
 
-    def polish(self, w, solver, quiet=True, max_steps=None):
-        calls.append(solver["algorithm"])
+    def first_short(nlp, w, before, options=None, quiet=True):
+        calls.append(before.algorithm)
+        w, out = real(nlp, w, before, options, quiet=quiet)
         if len(calls) == 1:  # as if dogbox had stopped at a saddle
-            w, out = real(self, w, solver, quiet=quiet, max_steps=max_steps)
-            return w, dict(out, converged=False)
-        return real(self, w, solver, quiet=quiet, max_steps=max_steps)
+            return w, dataclasses.replace(out, converged=False)
+        return w, out
 
-    monkeypatch.setattr(F._NLP, "polish", polish)
+    monkeypatch.setattr(fitting, "polish", first_short)
     res = fit(twin_file, free=free, kinds=["simulation"], only=only, forward=only)
     assert calls == ["dogbox", "trf"]
-    assert res.success and res.solver["algorithm"] == "trf"
+    assert res.success and res.solver.algorithm == "trf"
     assert any("trust-region-reflective least squares from the same start" in n
                for n in res.notes)
     for n in free:
-        assert abs(res.values()[n] - ref.values()[n]) < 0.01 * ref.parameters[n]["std"], n
+        assert abs(res.values()[n] - ref.values()[n]) < 0.01 * ref.parameters[n].std, n
+
+
+def _space(ship, name, mean, std):
+    """One free parameter with the given prior and the ship's bounds."""
+    return ParameterSpace.of(ship, [name], {name: (mean, std)})
 
 
 def test_forward_jacobian_is_one_sided_at_a_bound(ship, twin_file):
@@ -368,12 +387,14 @@ def test_forward_jacobian_is_one_sided_at_a_bound(ship, twin_file):
     Jacobian is the one-sided difference from inside, elsewhere the central one."""
     ts = load_trialset(twin_file)
     trial = next(t for t in ts.trials if t.id == "turn_35_1")
-    mean, std = [ship.params["N_r"].value], [0.1 * abs(ship.params["N_r"].value)]
+    mean, std = ship.params["N_r"].value, 0.1 * abs(ship.params["N_r"].value)
     rows = [("tactical_diameter_m", None)]
-    h = F.FORWARD_FD_STEP
+    h = FORWARD_FD_STEP
     z = np.array([0.3])
-    free_cb = F._Forward("fw_free", ship, trial, ["N_r"], mean, std, rows, [-np.inf], [np.inf])
-    capped = F._Forward("fw_cap", ship, trial, ["N_r"], mean, std, rows, [-np.inf], [0.3])
+    space = _space(ship, "N_r", mean, std)
+    free_cb = ForwardTrial("fw_free", ship, trial, space, rows)
+    capped = ForwardTrial("fw_cap", ship, trial,
+                          dataclasses.replace(space, z_hi=np.array([0.3])), rows)
     f0, up, dn = (free_cb.values(z + d)[0] for d in (0.0, h, -h))
     assert free_cb.jacobian(z)[0, 0] == pytest.approx((up - dn) / (2 * h), rel=1e-12)
     assert capped.jacobian(z)[0, 0] == pytest.approx((f0 - dn) / h, rel=1e-12)
@@ -391,11 +412,12 @@ def test_forward_run_on_a_lower_bound_of_zero(ship, twin_file):
     mean, std = 0.7948328959025827, 0.1364055597730084
     lo = (0.0 - mean) / std
     assert mean + std * lo < 0.0  # the rounding this is about
-    cb = F._Forward("fw_bound", ship, trial, ["m_y"], [mean], [std],
-                    [("tactical_diameter_m", None)], [lo], [np.inf])
+    space = dataclasses.replace(_space(ship, "m_y", mean, std), z_lo=np.array([lo]),
+                                z_hi=np.array([np.inf]))
+    cb = ForwardTrial("fw_bound", ship, trial, space, [("tactical_diameter_m", None)])
     at_bound = cb.values(np.array([lo]))[0]
     assert np.isfinite(at_bound)
-    res = F.simulate(ship.with_params(m_y=0.0), trial.spec, conditions=trial.conditions)
+    res = simulate(ship.with_params(m_y=0.0), trial.spec, conditions=trial.conditions)
     assert at_bound == pytest.approx(res.metrics["tactical_diameter_m"], rel=1e-12)
 
 
@@ -410,7 +432,7 @@ def test_approach_speed_prior_on_a_forward_trial():
     assert res.success
     trial = next(t for t in ts.trials if t.id == tid)
     s = load_ship("catamaran").with_params(**res.values())
-    u0 = F.simulate(s, trial.spec, conditions=trial.conditions).u0
+    u0 = simulate(s, trial.spec, conditions=trial.conditions).u0
     # 0.2 kn = 4 prior std: the zig-zag's overshoots pull on the flow too, but weakly (2 deg
     # sigma); without the prior row the approach stays near the built-in 22 kn
     assert u0 == pytest.approx(15 * 1852 / 3600, abs=0.2 * 1852 / 3600)
@@ -421,10 +443,10 @@ def test_approach_speed_prior_needs_a_free_approach_speed(twin_file):
     ts = load_trialset(twin_file)
     ts.fit = {"priors": {"u0:turn_35_1": {"mean": 7.0, "std": 0.1}}}
     for forward in ([], ["turn_35_1"]):
-        with pytest.raises(F.UserError, match="u0:turn_35_1.*no free approach speed"):
+        with pytest.raises(UserError, match="u0:turn_35_1.*no free approach speed"):
             fit(ts, free=["N_r"], kinds=["simulation"], only=["turn_35_1"], forward=forward)
 
 
 def test_forward_trial_must_exist(twin_file):
-    with pytest.raises(F.UserError, match="fit.forward.*no trial 'nope'"):
+    with pytest.raises(UserError, match="fit.forward.*no trial 'nope'"):
         fit(twin_file, free=["N_r"], kinds=["simulation"], forward=["nope"])

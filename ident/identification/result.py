@@ -1,0 +1,248 @@
+"""The outcome of a fit: `FitResult`, one `Parameter` per free parameter, the contract's
+fit.json record (`to_json`, `save`) and the way back (`from_json`)."""
+
+from __future__ import annotations
+
+import os
+import platform
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+import scipy
+
+from .. import __version__
+from ..jsonio import write_atomic
+from ..predict import FittedModel, Prediction
+from .solvers.report import SolverReport
+
+
+def versions() -> dict:
+    """The versions of shipident and the numerical libraries, for a record's provenance."""
+    return {"shipident": __version__, "python": platform.python_version(),
+            "casadi": ca.__version__, "numpy": np.__version__, "scipy": scipy.__version__}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One fitted parameter (in its own unit).
+
+    Attributes
+    ----------
+    value : float
+        The fitted value.
+    std : float or None
+        Its posterior standard deviation; None where it is held on a bound.
+    unit : str
+        The parameter's unit ("-" for a non-dimensional coefficient).
+    prior_mean, prior_std : float
+        The prior.
+    bounds : tuple
+        (lo, hi), None where a side is open.
+    at_bound : bool
+        Whether the value sits on a bound (held fixed in the covariance).
+    """
+
+    value: float
+    std: float | None
+    unit: str
+    prior_mean: float
+    prior_std: float
+    bounds: tuple
+    at_bound: bool
+
+    def to_dict(self) -> dict:
+        """fit.json's record of the parameter."""
+        return {"value": self.value, "std": self.std, "unit": self.unit,
+                "prior": {"mean": self.prior_mean, "std": self.prior_std},
+                "bounds": list(self.bounds), "at_bound": self.at_bound}
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> Parameter:
+        prior = d.get("prior") or {}
+        return cls(d["value"], d.get("std"), d.get("unit", ""), prior.get("mean"),
+                   prior.get("std"), tuple(d.get("bounds") or (None, None)),
+                   bool(d.get("at_bound", False)))
+
+
+@dataclass
+class FitResult:
+    """The outcome of a fit.
+
+    `parameters` maps name -> `Parameter` (``result.parameters["N_r"].value``); `solver` is the
+    `SolverReport`; `residuals` one dict per data point (trial, quantity, index, measured,
+    fitted, sigma, z, kind); `covariance` and `correlation` of the free parameters in `free`
+    order (their units). `to_json` gives the contract's fit.json record.
+    """
+
+    trialset: str
+    ship: str
+    case: int | None
+    free: list
+    overrides: dict
+    parameters: dict
+    covariance: np.ndarray
+    correlation: np.ndarray
+    residuals: list
+    solver: SolverReport
+    identifiability: dict
+    verification: dict
+    chi2: float
+    dof_effective: float
+    prior_weight: float
+    start: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+    command: str = ""
+    trialset_file: str = ""
+    sources: dict = field(default_factory=dict)
+    targets: dict = field(default_factory=dict)  # the trial file's fit.targets
+    versions: dict | None = None  # a loaded record's; None: this process's
+
+    @property
+    def success(self) -> bool:
+        """Converged and verified."""
+        return bool(self.solver.converged) and bool(self.verification.get("ok"))
+
+    def values(self) -> dict:
+        """{name: fitted value} of the free parameters."""
+        return {n: self.parameters[n].value for n in self.free}
+
+    def std(self) -> dict:
+        """{name: posterior std (None at a bound)} of the free parameters."""
+        return {n: self.parameters[n].std for n in self.free}
+
+    def __iter__(self):  # values, std = fit(...)
+        return iter((self.values(), self.std()))
+
+    def to_pandas(self, what: str = "parameters"):
+        """The parameters (one row per free parameter: name, value, std, unit, bounds,
+        at_bound, prior_mean, prior_std; units in ``frame.attrs["units"]``) or, with
+        what="residuals", the residuals (one row per data point) as a DataFrame."""
+        import pandas as pd  # start-up cost: only where a frame is asked for
+
+        if what == "residuals":
+            return pd.DataFrame(self.residuals)
+        if what != "parameters":
+            raise ValueError(f"to_pandas: 'parameters' or 'residuals', not {what!r}")
+        rows = []
+        for n, p in self.parameters.items():
+            d = p.to_dict()
+            d.pop("prior")
+            rows.append({"name": n, **d, "prior_mean": p.prior_mean, "prior_std": p.prior_std})
+        frame = pd.DataFrame(rows)
+        frame.attrs["units"] = {n: p.unit for n, p in self.parameters.items()}
+        return frame
+
+    def plot(self, path: str | os.PathLike | None = None):
+        """The whitened residual z = (measured - fitted) / sigma of every fitted value.
+
+        Parameters
+        ----------
+        path : str, optional
+            Where to save the figure (PNG).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from matplotlib.figure import Figure  # start-up cost: only where a figure is drawn
+
+        labels = [f"{r['trial']}:{r['quantity']}" + (f"[{r['index']}]" if r["index"] else "")
+                  for r in self.residuals]
+        z = [r["z"] for r in self.residuals]
+        fig = Figure(figsize=(7, 0.3 * len(z) + 1.5))
+        ax = fig.add_subplot()
+        ax.barh(range(len(z)), z, color=["tab:red" if abs(v) > 2 else "tab:blue" for v in z])
+        ax.set_yticks(range(len(z)), labels, fontsize=7)
+        ax.invert_yaxis()
+        for x in (-2, 2):
+            ax.axvline(x, color="grey", lw=0.8, ls="--")
+        ax.set_xlabel("z = (measured - fitted) / sigma")
+        ax.set_title(f"{self.trialset}: chi2 {self.chi2:.3g}, effective dof "
+                     f"{self.dof_effective:.3g}")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+        return fig
+
+    def predict(self, spec: str, *, case: int | None = None,
+                overrides: Mapping[str, float] | None = None, samples: int | None = None,
+                **conditions) -> Prediction:
+        """Any manoeuvre with the fitted model, with +/- 1 std from the fit's covariance.
+
+        Parameters
+        ----------
+        spec : str
+            A manoeuvre spec ("turn:25").
+        case : int, optional
+            Another case of the fitted ship (a retrofit; see `FittedModel`).
+        overrides : mapping, optional
+            Values of parameters that were not fitted.
+        samples : int, optional
+            Sample the fitted Gaussian this many times instead of linearising.
+        **conditions
+            Operating conditions as for `shipident.simulate` (u0 in m/s, rps, ...).
+
+        Returns
+        -------
+        Prediction
+            ``.metrics[name].value`` / ``.std`` (lists for list metrics), ``.notes``.
+        """
+        model = FittedModel(self.to_json(), case=case)
+        return Prediction.of(model, spec, conditions, overrides, samples)
+
+    def to_json(self) -> dict:
+        """The contract's fit.json record."""
+        solver = self.solver.to_dict()
+        solver["success"] = self.success
+        return {
+            "trialset": self.trialset, "ship": self.ship, "case": self.case,
+            "free": list(self.free), "overrides": dict(self.overrides),
+            "parameters": {n: p.to_dict() for n, p in self.parameters.items()},
+            "covariance": {"names": list(self.free), "matrix": self.covariance.tolist()},
+            "correlation": {"names": list(self.free), "matrix": self.correlation.tolist()},
+            "residuals": self.residuals, "solver": solver,
+            "identifiability": self.identifiability, "verification": self.verification,
+            "chi2": self.chi2, "dof_effective": self.dof_effective,
+            "prior_weight": self.prior_weight, "start": self.start, "notes": self.notes,
+            "command": self.command, "trialset_file": self.trialset_file,
+            "sources": self.sources, "targets": self.targets,
+            "versions": self.versions or versions(),
+        }
+
+    def save(self, out_dir: str | os.PathLike) -> str:
+        """Write DIR/fit.json atomically (a temporary file renamed into place); its path.
+        The report is the reporting layer's (`shipident report DIR`)."""
+        os.makedirs(out_dir, exist_ok=True)
+        return write_atomic(self.to_json(), os.path.join(out_dir, "fit.json"))
+
+    @classmethod
+    def from_json(cls, rec: Mapping) -> FitResult:
+        """The result of a fit.json record (`shipident.predict.load_fit` reads one)."""
+        free = list(rec["free"])
+        n = len(free)
+
+        def matrix(key):
+            m = (rec.get(key) or {}).get("matrix") or []
+            return np.array(m, dtype=float).reshape(n, n)
+
+        return cls(
+            trialset=rec.get("trialset", ""), ship=rec.get("ship", ""), case=rec.get("case"),
+            free=free, overrides=dict(rec.get("overrides") or {}),
+            parameters={k: Parameter.from_dict(d) for k, d in rec["parameters"].items()},
+            covariance=matrix("covariance"), correlation=matrix("correlation"),
+            residuals=list(rec.get("residuals") or []),
+            solver=SolverReport.from_dict(rec.get("solver") or {}),
+            identifiability=dict(rec.get("identifiability") or {}),
+            verification=dict(rec.get("verification") or {}),
+            chi2=rec.get("chi2"), dof_effective=rec.get("dof_effective"),
+            prior_weight=rec.get("prior_weight", 1.0), start=dict(rec.get("start") or {}),
+            notes=list(rec.get("notes") or []), command=rec.get("command", ""),
+            trialset_file=rec.get("trialset_file", ""), sources=dict(rec.get("sources") or {}),
+            targets=dict(rec.get("targets") or {}), versions=rec.get("versions"))
+
+
+def write_fit(result: FitResult, out_dir: str | os.PathLike) -> str:
+    """Write DIR/fit.json (`FitResult.save`); its path."""
+    return result.save(out_dir)
