@@ -39,7 +39,7 @@ from scipy.optimize import least_squares
 
 import shipident.simulation as S
 from shipident.errors import ShipidentError
-from shipident.fit import fit, forward_objective, priors_for, select_data
+from shipident.fit import ParameterSpace, fit, forward_objective, priors_for, select_data
 from shipident.ships import load_ship
 from shipident.synth import synth_trialset, write_synth
 from shipident.trials import load_trialset
@@ -74,13 +74,8 @@ def main(argv=None):
     path = write_synth(doc, f"{tmp}/twin.yaml")
     ts = load_trialset(path)
     data, _ = select_data(ts, ts.trials, ("simulation",))
-    priors = priors_for(ship, FREE)
-    mean = np.array([priors[n][0] for n in FREE])
-    std = np.array([priors[n][1] for n in FREE])
-    lo = np.array([(ship.params[n].lo - m) / s if ship.params[n].lo is not None else -np.inf
-                   for n, m, s in zip(FREE, mean, std)])
-    hi = np.array([(ship.params[n].hi - m) / s if ship.params[n].hi is not None else np.inf
-                   for n, m, s in zip(FREE, mean, std)])
+    space = ParameterSpace.of(ship, FREE, priors_for(ship, FREE))
+    mean, std, lo, hi = space.mean, space.std, space.z_lo, space.z_hi
     rng = np.random.default_rng(args.seed)
     # starts: the prior mean perturbed by up to one prior std (30 %) per parameter
     starts = [np.clip(rng.uniform(-1, 1, len(FREE)), lo + 1e-6, hi - 1e-6)
@@ -105,7 +100,7 @@ def main(argv=None):
         ms.append({"wall_s": time.perf_counter() - t0, "objective": obj, "success": bool(success)})
 
         def residuals(z):
-            f, r = forward_objective(ship, ts.trials, FREE, priors, data, 0.0, z)
+            f, r = forward_objective(ship, ts.trials, space, data, 0.0, z)
             return r if r is not None else np.full(len(data), 1e3)
 
         t0 = time.perf_counter()

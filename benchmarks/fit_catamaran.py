@@ -33,8 +33,8 @@ def run(ts, forward):
     t0 = time.perf_counter()
     try:
         res = fit(ts, forward=forward)
-        rec = {"success": res.success, "status": res.solver["status"],
-               "iterations": res.solver["iterations"], "objective": res.solver["objective"],
+        rec = {"success": res.success, "status": res.solver.status,
+               "iterations": res.solver.iterations, "objective": res.solver.objective,
                "chi2": res.chi2, "dof_effective": res.dof_effective}
     except ShipidentError as exc:
         rec = {"success": False, "status": str(exc)}
