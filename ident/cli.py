@@ -463,22 +463,11 @@ def cmd_predict(args):
 
 
 def cmd_report(args):
-    import json as _json
-    import os
-
+    from .predict import load_fit
     from .report import write_report
 
-    path = os.path.join(args.dir, "fit.json")
-    try:
-        with open(path, encoding="utf-8") as fh:
-            rec = _json.load(fh)
-    except (OSError, ValueError) as exc:
-        raise UserError(f"{path}: cannot read ({exc.__class__.__name__})") from None
-    if not isinstance(rec, dict) or "trialset" not in rec:
-        raise UserError(f"{path}: not a fit.json record")
-    if "parameters" not in rec:
-        raise UserError(f"{path}: records a failed fit ({rec.get('error', 'no parameters')}); "
-                        "there is nothing to report")
+    # a fit whose solver did not succeed is reported too: its report says so
+    rec = load_fit(args.dir, require_success=False)
     print(f"wrote {write_report(rec, args.dir)}")
     return 0
 

@@ -21,6 +21,7 @@ from .conditions import KEYS as CONDITION_KEYS
 from .errors import ShipidentError, UserError
 from .identification.finite import partial
 from .identification.verification import sign_changes
+from .ships import load_ship
 from .simulation import SimulationResult, simulate
 
 FD_STEP = 1e-3  # central-difference step, in units of each parameter's posterior std
@@ -59,8 +60,6 @@ class FittedModel:
         estimates and the estimates carry what the retrofit changes; the covariance scales
         with the same ratios. A parameter whose fitted-case prior is zero is carried over
         as a difference instead."""
-        from .ships import load_ship
-
         self.rec = rec
         fit_case = rec.get("case")
         self.case = fit_case if case is None else case

@@ -18,13 +18,20 @@ report DIR` adds to the report.
 """
 
 import copy
+import json
 import os
+import tempfile
 
 import numpy as np
 import yaml
 
 from .errors import ShipidentError, UserError
+from .identification.data import fit_selection
+from .identification.fitting import fit
 from .jsonio import write_atomic
+from .predict import FittedModel
+from .ships import build_ship_from
+from .trials import load_trialset
 
 LOO_FILE = "loo.json"
 PARTICULARS_FILE = "particulars.json"
@@ -32,8 +39,6 @@ Z_FAIL = 3.0  # |z| beyond which a left-out trial counts as not predicted
 
 
 def _fit(trialset, options, **extra):
-    from .fit import fit
-
     return fit(trialset, **{**options, **extra})
 
 
@@ -63,9 +68,6 @@ def _refit(trialset, options, nominal, **extra):
 def fitted_trials(trialset, case=None, kinds=None, only=None, exclude=None):
     """Ids of the trials a fit with these options uses (those with fittable data), in file
     order."""
-    from .fit import fit_selection
-    from .trials import load_trialset
-
     trials, _, _ = fit_selection(load_trialset(trialset), case, only, exclude, kinds)
     return [t.id for t in trials]
 
@@ -74,14 +76,11 @@ def leave_one_out(trialset, free=None, prior_weight=1.0, case=None, kinds=None, 
                   exclude=None, progress=None):
     """Refit without each fitted trial in turn and predict it (see the module docstring).
 
-    Options as `shipident.fit.fit`. progress: a function of one line of text, called per refit.
+    Options as `shipident.fit`. progress: a function of one line of text, called per refit.
     Returns a JSON-ready dict: `refits` (one per left-out trial: success, chi2, dof, values, or
     the error), `predictions` (one row per left-out measured value: measured, sigma, predicted,
     std, z) and `summary` (count, rms and max |z|, how many beyond Z_FAIL, refits that failed).
     """
-    from .predict import FittedModel
-    from .trials import load_trialset
-
     ts = load_trialset(trialset)
     ids = fitted_trials(trialset, case, kinds, only, exclude)
     if len(ids) < 2:
@@ -157,8 +156,6 @@ def _free_of(refits):
 def _score(trial, pred, options, ts):
     """Rows measured-vs-predicted for the fitted values of `trial` (the fit's own selection,
     sigma overrides included)."""
-    from .fit import fit_selection
-
     _, data, _ = fit_selection(ts, options.get("case"), [trial.id], None, options.get("kinds"))
     rows = []
     for d in data:
@@ -188,11 +185,6 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
     of every free parameter) and `changes` (per particular and parameter: the relative change
     of the fitted value per +/- step, and the change in units of the nominal std).
     """
-    import tempfile
-
-    from .ships import build_ship_from
-    from .trials import load_trialset
-
     ts = load_trialset(trialset)
     if not vary:
         raise UserError("--vary: name at least one particular (e.g. Lpp_m,displacement_t)")
@@ -295,8 +287,6 @@ def write_study(study, out_dir):
 
 def read_studies(out_dir):
     """{file name: record} of the studies present in out_dir (unreadable ones as errors)."""
-    import json
-
     found = {}
     for name in (LOO_FILE, PARTICULARS_FILE):
         path = os.path.join(out_dir, name)
