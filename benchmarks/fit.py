@@ -38,8 +38,11 @@ import numpy as np
 from scipy.optimize import least_squares
 
 import shipident.simulation as S
+from shipident import fit
 from shipident.errors import ShipidentError
-from shipident.fit import ParameterSpace, fit, forward_objective, priors_for, select_data
+from shipident.identification.convex import forward_objective
+from shipident.identification.data import select_data
+from shipident.identification.space import ParameterSpace, priors_for
 from shipident.ships import load_ship
 from shipident.synth import synth_trialset, write_synth
 from shipident.trials import load_trialset

@@ -22,8 +22,8 @@ import statistics
 import sys
 import time
 
+from shipident import fit
 from shipident.errors import ShipidentError
-from shipident.fit import fit
 from shipident.trials import load_trialset
 
 

@@ -222,7 +222,7 @@ def _command(args):
 
 
 def fit_options(args):
-    """The keyword arguments of shipident.fit.fit from the shared fit options."""
+    """The keyword arguments of shipident.fit from the shared fit options."""
     if args.prior_weight is not None:
         try:
             weight = float(args.prior_weight)
@@ -238,7 +238,7 @@ def cmd_fit(args):
     import os
 
     from .errors import SolveError
-    from .fit import fit
+    from .identification.fitting import fit
 
     command = _command(args)
     try:

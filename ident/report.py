@@ -136,7 +136,7 @@ def write_report(rec, out_dir):
                + _esc(f"solver status {solver.get('status')}, verification "
                       f"{'ok' if verification.get('ok') else 'failed'}")
                + ". Do not use its values for predictions.</p>")
-    from .fit import sign_changes
+    from .identification.verification import sign_changes
 
     flipped = sign_changes(verification)
     if flipped:

@@ -230,8 +230,8 @@ def test_steady_run_at_ordered_rpm(ship):
     assert ship.xdot(x, u)[0] == pytest.approx(0.0, abs=1e-9)
     assert ship.xdot(x, u)[i("jet_rpm_2")] == pytest.approx(0.0, abs=1e-9)
     U_full = ship.steady_speed(ship.operation.full_ahead(ship))
-    # the prior's design point (shipident.models.waterjet.catamaran_prior); the idle floor raises the
-    # engines' target by 0.019 rpm, 1e-5 relative, which the speed follows
+    # the prior's design point (shipident.models.waterjet.catamaran_prior); the idle floor
+    # raises the engines' target by 0.019 rpm, 1e-5 relative, which the speed follows
     assert U_full == pytest.approx(ship.U_service, rel=2e-5)
     assert U / U_full == pytest.approx(1000.0 / 1940.0, rel=2e-4)
     # without controls the jets keep the base class's self-propulsion point
@@ -465,7 +465,7 @@ def test_speed_dependence_flags_a_derivative_that_changes_sign(ship):
     Y_v_fn1 = 4.7 (the value a polynomial-form fit reached) the 1000 rpm zig-zag (Fn 0.09-0.22
     against Fn_ref 0.60) takes Y_v through zero; at 1.0 it stays negative; the built-in
     exponential form never changes sign; speed-independent derivatives are not listed."""
-    from shipident.fit import speed_dependence
+    from shipident.identification.verification import speed_dependence
 
     zz = "zigzag:30/30,n=5"
     slow = {"rpm": "1000/1000"}
@@ -509,9 +509,9 @@ def test_cross_flow_integrals():
 
 
 def test_hoerner_coefficient():
-    """Hoerner's curve (shipident.models.empirical.HOERNER_CURVE): about 2 for a deep thin section, 0.83
-    for the demihull's B/(2T) = 1.0, falling towards 0.56 for a wide flat one; interpolation
-    hits the table points."""
+    """Hoerner's curve (shipident.models.empirical.HOERNER_CURVE): about 2 for a deep thin
+    section, 0.83 for the demihull's B/(2T) = 1.0, falling towards 0.56 for a wide flat one;
+    interpolation hits the table points."""
     assert E.hoerner_cross_flow_cd(0.01, 1.0) == pytest.approx(1.9661)
     # between the table points (0.988, 0.8284) and (1.3081, 0.7599)
     assert E.hoerner_cross_flow_cd(2.8, 1.4) == pytest.approx(

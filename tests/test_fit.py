@@ -11,15 +11,17 @@ from scipy.stats import chi2
 
 from shipident.cli import main
 from shipident.errors import UserError
-from shipident.fit import convex_step, fit, forward_objective, priors_for, select_data
 from shipident.identification import fitting, verification
+from shipident.identification.convex import convex_step, forward_objective
+from shipident.identification.data import select_data
+from shipident.identification.fitting import fit
 from shipident.identification.forward import FORWARD_FD_STEP, ForwardTrial
 from shipident.identification.multiple_shooting import ShootingNLP
 from shipident.identification.problem import Problem
 from shipident.identification.solvers import ipopt, polish
 from shipident.identification.solvers.ipopt import IpoptOptions
 from shipident.identification.solvers.polish import PolishOptions, bounded_newton_step
-from shipident.identification.space import ParameterSpace
+from shipident.identification.space import ParameterSpace, priors_for
 from shipident.ships import build_ship, load_ship
 from shipident.shooting import prepare_trial
 from shipident.simulation import simulate

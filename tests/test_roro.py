@@ -328,7 +328,7 @@ def test_turning_fit_with_the_plant_in_the_loop_converges_and_verifies():
     approach stays at the plant's steady point (the revolutions are no NLP variable when the
     lever is the throttle; before, a free revolution variable no control read made the
     covariance's constraint Jacobian singular). Ship 1's Table 4 turn with N_r free."""
-    from shipident.fit import fit
+    from shipident import fit
 
     res = fit("roro1", free=["N_r"], only=["turn35"])
     assert res.success and res.verification["ok"]

@@ -68,7 +68,8 @@ def test_good_document_loads_and_converts_units(tmp_path):
     assert td["sigma"] == pytest.approx(16.0)  # 5 % of the target
     assert ts.trial("tc").conditions.u0 == pytest.approx(15 * 1852 / 3600)
     offd = [r for r in recs if r["trial"] == "offdesign"]
-    assert len(offd) == 1 and offd[0]["quantity"] is None  # a trial with nothing measured appears once
+    # a trial with nothing measured appears once
+    assert len(offd) == 1 and offd[0]["quantity"] is None
     json.dumps(recs, allow_nan=False)
 
 
@@ -292,7 +293,8 @@ def test_nan_never_reaches_json(tmp_path):
             assert not (isinstance(value, float) and math.isnan(value))
 
 
-SHIPPED = {name: yaml.safe_load(Path(load_trialset(name).file).read_text()) for name in list_trialsets()}
+SHIPPED = {name: yaml.safe_load(Path(load_trialset(name).file).read_text())
+           for name in list_trialsets()}
 SHIPPED_PATHS = [(name, p) for name, d in SHIPPED.items() for p in _paths(d) if p]
 
 
@@ -320,7 +322,7 @@ def test_bad_fit_soft_or_forward(tmp_path, fit, fragments):
 def test_fit_soft_and_forward_select_their_trials(tmp_path):
     """A soft target joins a sea-trial fit with its record's own sigma; an unknown trial named
     in fit.soft or fit.forward is one UserError naming the key."""
-    from shipident.fit import fit_selection
+    from shipident.identification.data import fit_selection
 
     doc = copy.deepcopy(GOOD)
     doc["trials"][1]["measured"].append(

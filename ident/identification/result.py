@@ -60,6 +60,7 @@ class Parameter:
 
     @classmethod
     def from_dict(cls, d: Mapping) -> Parameter:
+        """The parameter of its fit.json record."""
         prior = d.get("prior") or {}
         return cls(d["value"], d.get("std"), d.get("unit", ""), prior.get("mean"),
                    prior.get("std"), tuple(d.get("bounds") or (None, None)),
@@ -188,6 +189,9 @@ class FitResult:
         -------
         Prediction
             ``.metrics[name].value`` / ``.std`` (lists for list metrics), ``.notes``.
+
+        The model is the fit's ship by name (`FittedModel` of the fit.json record), not a
+        `ship=` object the fit may have been given.
         """
         model = FittedModel(self.to_json(), case=case)
         return Prediction.of(model, spec, conditions, overrides, samples)
