@@ -25,7 +25,7 @@ from .trials import TrialSet, load_trialset
 
 #: The keywords `fit` accepts besides free, kinds and prior_weight.
 FIT_OPTIONS = ("only", "exclude", "case", "start", "quiet", "convex_start", "ship", "forward",
-               "ipopt", "least_squares", "polish_options")
+               "ipopt", "least_squares", "polish")
 
 
 def load_ship(name_or_file: str | Path, case: int | None = None) -> Ship:
@@ -141,7 +141,7 @@ def fit(trialset: str | Path | TrialSet, free: Sequence[str] | None = None,
     **options
         ``only``, ``exclude`` (trial ids), ``case``, ``start`` ({name: value}), ``quiet``,
         ``convex_start``, ``ship`` (a Ship to use), ``forward`` (trial ids fitted by forward
-        simulation), ``ipopt`` / ``least_squares`` / ``polish_options`` (the solvers' option
+        simulation), ``ipopt`` / ``least_squares`` / ``polish`` (the solvers' option
         dataclasses, shipident.identification.solvers). An unknown keyword is a UserError
         naming it.
 

@@ -39,7 +39,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         quiet: bool = True, convex_start: bool = True, ship: Ship | None = None,
         forward: Collection[str] | None = None, ipopt: IpoptOptions | None = None,
         least_squares: LeastSquaresOptions | None = None,
-        polish_options: PolishOptions | None = None) -> FitResult:
+        polish: PolishOptions | None = None) -> FitResult:
     """Fit free model parameters to a trial set by MAP multiple shooting.
 
     Parameters
@@ -67,7 +67,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     forward : collection of str, optional
         Trial ids fitted by forward simulation instead of multiple shooting (default the
         file's fit.forward; see `ForwardTrial`).
-    ipopt, least_squares, polish_options : options, optional
+    ipopt, least_squares, polish : options, optional
         The solvers' options (default each solver module's DEFAULTS).
 
     Returns
@@ -95,7 +95,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         raise UserError("--prior-weight must be a non-negative number")
     ipopt = (ipopt or ipopt_solver.DEFAULTS).validate()
     least_squares = (least_squares or lsq_solver.DEFAULTS).validate()
-    polish_options = (polish_options or polish_solver.DEFAULTS).validate()
+    polish = (polish or polish_solver.DEFAULTS).validate()
     trials, data, skipped = fit_selection(ts, case, only, exclude, kinds, forward)
     forward = forward_ids(spec, forward)
     ship = ship or load_ship(ts.ship, case=case)
@@ -130,7 +130,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
                      + ", ".join(t.id for t in fwd))
     problem = Problem(ship, space, data, prior_weight, shoots, fwd, approach)
     nlp = ShootingNLP(problem)
-    w, report = _solve(nlp, nlp.initial_guess(z0), quiet, ipopt, least_squares, polish_options)
+    w, report = _solve(nlp, nlp.initial_guess(z0), quiet, ipopt, least_squares, polish)
     notes += report.notes
     return _result(ts, ship, case, nlp, w, report, priors, start_info, notes)
 
