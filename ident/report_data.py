@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from .compare import CHANGE_SCORED, CHANGE_SIGNIFICANT, CHANGE_TOLERANCE, case_changes
 from .conditions import conditions_to_json
 from .errors import ShipidentError, UserError
-from .fit import sign_changes
+from .identification.verification import sign_changes
 from .imo import applicability, imo_criteria
 from .predict import FittedModel
 from .simulation import SimulationResult, simulate

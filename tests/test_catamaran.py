@@ -21,7 +21,7 @@ import pytest
 
 from shipident.conditions import parse_conditions
 from shipident.errors import ManoeuvreError, UserError
-from shipident.fit import speed_dependence
+from shipident.identification.verification import speed_dependence
 from shipident.manoeuvres import parse_spec
 from shipident.models import empirical as E
 from shipident.models import ships
@@ -233,8 +233,8 @@ def test_steady_run_at_ordered_rpm(ship):
     assert ship.xdot(x, u)[0] == pytest.approx(0.0, abs=1e-9)
     assert ship.xdot(x, u)[i("jet_rpm_2")] == pytest.approx(0.0, abs=1e-9)
     U_full = ship.steady_speed(ship.operation.full_ahead(ship))
-    # the prior's design point (shipident.models.waterjet.catamaran_prior); the idle floor raises
-    # the engines' target by 0.019 rpm, 1e-5 relative, which the speed follows
+    # the prior's design point (shipident.models.waterjet.catamaran_prior); the idle floor
+    # raises the engines' target by 0.019 rpm, 1e-5 relative, which the speed follows
     assert U_full == pytest.approx(ship.U_service, rel=2e-5)
     assert U / U_full == pytest.approx(1000.0 / 1940.0, rel=2e-4)
     # without controls the jets keep the base class's self-propulsion point

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from shipident import fit
 from shipident.conditions import parse_conditions
 from shipident.errors import UserError
-from shipident.fit import fit
 from shipident.manoeuvres import parse_spec
 from shipident.models.roro import (
     BUILDERS,
