@@ -81,7 +81,8 @@ def case_changes(ts, rec, preds):
             met = None
             if q.quantity in CHANGE_SCORED and abs(file_change) > CHANGE_SIGNIFICANT:
                 met = bool(np.sign(model_change) == np.sign(file_change)
-                           and abs(model_change - file_change) <= CHANGE_TOLERANCE * abs(file_change))
+                           and abs(model_change - file_change)
+                           <= CHANGE_TOLERANCE * abs(file_change))
             out.append({"case": t.case, "trial": t.id, "quantity": q.quantity, "index": q.index,
                         "file_change": file_change, "model_change": model_change, "met": met})
     return out

@@ -19,7 +19,8 @@ def test_trials_list_json(capsys):
     assert code == 0
     rows = json.loads(out)
     assert {"name", "ship", "file", "trials", "quantities"} <= set(rows[0])
-    assert {"catamaran", "roro1", "roro2", "herso1", "kvlcc2", "kvlcc2_l7"} <= {r["name"] for r in rows}
+    names = {r["name"] for r in rows}
+    assert {"catamaran", "roro1", "roro2", "herso1", "kvlcc2", "kvlcc2_l7"} <= names
 
 
 def test_trials_show_json_records(capsys):
@@ -49,7 +50,8 @@ def test_simulate_json_contract(capsys, tmp_path):
                          "--plot", str(png))
     assert code == 0, err
     rec = json.loads(out)
-    assert {"ship", "case", "manoeuvre", "conditions", "steady_approach", "L_m", "metrics"} <= set(rec)
+    keys = {"ship", "case", "manoeuvre", "conditions", "steady_approach", "L_m", "metrics"}
+    assert keys <= set(rec)
     assert rec["steady_approach"] is True and rec["L_m"] == 7.0
     assert rec["conditions"] == {"u0": "1.179"}
     assert set(rec["metrics"]) <= set(METRICS)
@@ -67,7 +69,8 @@ def test_simulate_both_u0_and_rps_is_not_steady(capsys):
 def test_simulate_set_changes_the_result(capsys):
     _, a, _ = run(capsys, "simulate", "kvlcc2_l7", "turn:35", "--json")
     _, b, _ = run(capsys, "simulate", "kvlcc2_l7", "turn:35", "--set", "f_alpha=2.0", "--json")
-    assert json.loads(a)["metrics"]["tactical_diameter_m"] < json.loads(b)["metrics"]["tactical_diameter_m"]
+    td_a = json.loads(a)["metrics"]["tactical_diameter_m"]
+    assert td_a < json.loads(b)["metrics"]["tactical_diameter_m"]
 
 
 @pytest.mark.parametrize("argv, fragment", [

@@ -197,7 +197,8 @@ def test_simulate_many_equals_single_runs(ship):
     assert df.loc[1, "overshoot_deg[2]"] == zz["overshoot_deg"][1]
     assert "astern" in df.loc[2, "error"]  # the MMG ship cannot crash-stop: reported per run
     specs = simulate_many(ship, ["turn:25", "zigzag:10/10"], processes=1)
-    assert specs.loc[0, "tactical_diameter_m"] == simulate(ship, "turn:25").metrics["tactical_diameter_m"]
+    td = simulate(ship, "turn:25").metrics["tactical_diameter_m"]
+    assert specs.loc[0, "tactical_diameter_m"] == td
 
 
 def test_simulate_many_in_worker_processes_matches(ship):

@@ -85,7 +85,8 @@ def test_particulars_study_refits_each_variant(herso_dir):
     runs = {(r["particular"], r["factor"]): r for r in study["runs"]}
     nominal = runs[(None, 1.0)]
     for n in fit["free"]:  # the nominal run is the plain fit
-        assert nominal["parameters"][n]["value"] == pytest.approx(fit["parameters"][n]["value"], rel=1e-6)
+        fitted = fit["parameters"][n]["value"]
+        assert nominal["parameters"][n]["value"] == pytest.approx(fitted, rel=1e-6)
     bad = runs[("displacement_t", 1.1)]
     assert bad["success"] is False and "C_B" in bad["error"]
     for key in (("Lpp_m", 0.9), ("Lpp_m", 1.1), ("displacement_t", 0.9)):
@@ -94,7 +95,8 @@ def test_particulars_study_refits_each_variant(herso_dir):
     ch = [c for c in study["changes"] if c["particular"] == "Lpp_m"]
     assert {c["parameter"] for c in ch} == set(fit["free"])
     assert max(abs(c["plus_rel"]) for c in ch) > 0.01
-    assert all(c["plus_rel"] is None for c in study["changes"] if c["particular"] == "displacement_t")
+    assert all(c["plus_rel"] is None for c in study["changes"]
+               if c["particular"] == "displacement_t")
 
 
 def test_particulars_variant_files_scale_the_particular(herso_dir):
@@ -105,7 +107,8 @@ def test_particulars_variant_files_scale_the_particular(herso_dir):
     path = out / "variants" / "Lpp_m_+10pct" / "herso1.yaml"
     doc = yaml.safe_load(path.read_text())
     base = load_trialset("herso1")
-    assert doc["particulars"]["Lpp_m"]["value"] == pytest.approx(1.1 * base.particulars["Lpp_m"].value)
+    L_base = base.particulars["Lpp_m"].value
+    assert doc["particulars"]["Lpp_m"]["value"] == pytest.approx(1.1 * L_base)
     ship = build_ship_from(load_trialset(path), 1)
     assert ship.particulars["Lpp_m"] == pytest.approx(1.1 * base.particulars["Lpp_m"].value)
     # the shipped file is untouched

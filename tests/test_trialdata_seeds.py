@@ -7,9 +7,9 @@ converted to the registry unit (`L` = the set's Lpp_m, knots and km/h to m/s).
 
 The seed numbers are hard-coded below, as text exactly as the seed prints them, each block
 naming its seed file and table. Where the seed texts are present (the project's shared seeds
-folder, ../shared/seeds from the repository root) a second test checks that those texts occur, in table order, in the table's
-part of the seed file; outside CI the check is skipped when the directory is absent, under
-CI=true a missing directory fails.
+folder, ../shared/seeds from the repository root) a second test checks that those texts
+occur, in table order, in the table's part of the seed file; outside CI the check is skipped
+when the directory is absent, under CI=true a missing directory fails.
 """
 
 import os
@@ -85,7 +85,8 @@ HERSO_CASE2_LOA = "101.45"
 HERSO_TABLE3 = {1: ("280", "22.15", "19.29"), 2: ("330", "21.09", "16.39"),
                 3: ("280", "21.98", "19.29"), 4: ("280", "22.21", "19.32"),
                 5: ("299", "21.45", "18.06")}
-# Table 4: turning circle: advance (m), tactical diameter (m), turning radius (m), speed decrease (%).
+# Table 4: turning circle: advance (m), tactical diameter (m), turning radius (m),
+# speed decrease (%).
 HERSO_TABLE4 = {1: ("250", "210", "82", "52"), 2: ("340", "351", "165", "30"),
                 3: ("260", "240", "97", "46"), 4: ("270", "223", "87", "50"),
                 5: ("270", "223", "76", "57")}
