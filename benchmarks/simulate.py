@@ -44,7 +44,10 @@ CAUSES = [
 
 def _kvlcc2_l7_shipmmg(ship):
     """shipmmg's parameter objects filled from shipident's kvlcc2_l7 parameter set."""
-    from shipmmg.mmg_3dof import Mmg3DofBasicParams, Mmg3DofManeuveringParams
+    from shipmmg.mmg_3dof import (  # optional (the bench extra): only when it runs
+        Mmg3DofBasicParams,
+        Mmg3DofManeuveringParams,
+    )
 
     P = {p.name: p.value for p in ship.params}
     L, d, rho = ship.L, ship.particulars["T_m"], ship.rho
@@ -75,7 +78,10 @@ PEER_RTOL, PEER_ATOL = 1e-6, 1e-9
 
 def _shipmmg_run(ship, spec_text, u0, n, rate, t_end, dt):
     """The same manoeuvre in shipmmg; returns a trajectory frame in shipident's columns."""
-    from shipmmg.mmg_3dof import simulate_mmg_3dof, zigzag_test_mmg_3dof
+    from shipmmg.mmg_3dof import (  # optional (the bench extra): only when it runs
+        simulate_mmg_3dof,
+        zigzag_test_mmg_3dof,
+    )
 
     basic, man = _kvlcc2_l7_shipmmg(ship)
     spec = parse_spec(spec_text)

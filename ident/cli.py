@@ -8,10 +8,22 @@ traceback here is a bug.
 
 import argparse
 import math
+import os
 import sys
 
 from . import __version__
-from .errors import ShipidentError, UserError
+from .compare import compare_trialset
+from .conditions import KEYS, parse_conditions
+from .errors import ManoeuvreError, ShipidentError, SolveError, UserError, VerificationError
+from .identification.fitting import fit
+from .jsonio import dump, write_atomic
+from .predict import FittedModel, load_fit, predictor_for
+from .report import write_report
+from .ships import known_ships, load_ship
+from .simulation import simulate
+from .studies import leave_one_out, particulars_sensitivity, write_study
+from .synth import synth_trialset, write_synth
+from .trials import list_trialsets, load_trialset
 
 
 class _Parser(argparse.ArgumentParser):
@@ -23,8 +35,6 @@ class _Parser(argparse.ArgumentParser):
 
 def emit_json(obj, stream=None):
     """Write `obj` as standard JSON (no NaN) to stdout."""
-    from .jsonio import dump
-
     dump(obj, stream or sys.stdout)
 
 
@@ -39,8 +49,6 @@ def _table(rows, columns, stream=None):
 
 # -- trials -------------------------------------------------------------------------------------
 def cmd_trials_list(args):
-    from .trials import list_trialsets, load_trialset
-
     rows = []
     for name in list_trialsets():
         ts = load_trialset(name)
@@ -62,8 +70,6 @@ def _fmt(x, digits=6):
 
 
 def cmd_trials_show(args):
-    from .trials import load_trialset
-
     ts = load_trialset(args.name)
     records = ts.records()
     if args.json:
@@ -117,8 +123,6 @@ def _case_number(text):
 
 def conditions_from_args(args):
     """A Conditions object from the parsed condition options (values as written)."""
-    from .conditions import KEYS, parse_conditions
-
     given = {k: getattr(args, k) for k in KEYS if getattr(args, k, None) is not None}
     return parse_conditions(given)
 
@@ -141,8 +145,6 @@ def overrides_from_args(args):
 
 
 def cmd_ships(args):
-    from .ships import known_ships, load_ship
-
     rows = []
     for name in known_ships():
         ship = load_ship(name)
@@ -157,8 +159,6 @@ def cmd_ships(args):
 
 
 def cmd_params(args):
-    from .ships import load_ship
-
     ship = load_ship(args.ship, case=args.case)
     records = ship.params.to_records()
     if args.json:
@@ -177,8 +177,6 @@ def _throttle_text(result):
 
 
 def cmd_simulate(args):
-    from .simulation import simulate
-
     cond = conditions_from_args(args)
     result = simulate(args.ship, args.manoeuvre, case=args.case, conditions=cond,
                       **overrides_from_args(args))
@@ -237,11 +235,6 @@ def fit_options(args):
 
 
 def cmd_fit(args):
-    import os
-
-    from .errors import SolveError
-    from .identification.fitting import fit
-
     command = _command(args)
     try:
         result = fit(args.trialset, quiet=args.json, **fit_options(args))
@@ -254,8 +247,6 @@ def cmd_fit(args):
         path = result.save(args.out)
         if not args.json:
             print(f"wrote {path}")
-        from .report import write_report
-
         report = write_report(result.to_json(), args.out)
         if not args.json:
             print(f"wrote {report}")
@@ -264,8 +255,6 @@ def cmd_fit(args):
     else:
         _print_fit(result)
     if not result.verification["ok"]:
-        from .errors import VerificationError
-
         raise VerificationError(
             f"the fit converged but its re-simulation disagrees with the NLP (max relative "
             f"difference {result.verification['max_rel_diff']:.3g}); it is unverified"
@@ -276,12 +265,8 @@ def cmd_fit(args):
 
 def _write_failure(args, exc):
     """Replace DIR/fit.json by a record that says the solve failed (never a stale success)."""
-    import os
-
     os.makedirs(args.out, exist_ok=True)
     path = os.path.join(args.out, "fit.json")
-    from .jsonio import write_atomic
-
     rec = {"trialset": args.trialset, "success": False, "error": str(exc),
            "solver": {**getattr(exc, "solver", {}), "success": False}}
     write_atomic(rec, path)
@@ -318,11 +303,6 @@ def cmd_study(args):
     """Leave-one-trial-out or particulars sensitivity; writes DIR/loo.json or
     DIR/particulars.json and rebuilds DIR/report.html when DIR/fit.json is there. Exit 2 when
     a refit failed (the record says which), after writing the record."""
-    import os
-
-    from .errors import SolveError
-    from .studies import leave_one_out, particulars_sensitivity, write_study
-
     progress = None if args.json else print
     options = fit_options(args)
     if args.study == "loo":
@@ -340,8 +320,6 @@ def cmd_study(args):
     study["command"] = _command(args)
     path = write_study(study, args.out)
     if os.path.exists(os.path.join(args.out, "fit.json")):
-        from .predict import load_fit
-        from .report import write_report
 
         try:
             write_report(load_fit(args.out), args.out)
@@ -374,8 +352,6 @@ def _pct(x):
 
 
 def cmd_synth(args):
-    from .synth import synth_trialset, write_synth
-
     if not args.out.endswith((".yaml", ".yml")):
         raise UserError(f"--out {args.out!r}: the trial file must end in .yaml")
     cond = conditions_from_args(args)
@@ -387,16 +363,10 @@ def cmd_synth(args):
 
 
 def cmd_compare(args):
-    from .compare import compare_trialset
-    from .errors import ManoeuvreError
-    from .ships import load_ship
-    from .trials import load_trialset
 
     ts = load_trialset(args.trialset)
     predictor = None
     if args.fit:
-        from .predict import load_fit, predictor_for
-
         predictor = predictor_for(load_fit(args.fit), ts, samples=args.samples)
     ships = {}
 
@@ -432,8 +402,6 @@ def cmd_compare(args):
 
 
 def cmd_predict(args):
-    from .predict import FittedModel, load_fit
-
     rec = load_fit(args.fitdir)
     model = FittedModel(rec, case=args.case)
     cond = conditions_from_args(args)
@@ -465,8 +433,6 @@ def cmd_predict(args):
 
 
 def cmd_report(args):
-    from .predict import load_fit
-    from .report import write_report
 
     # a fit whose solver did not succeed is reported too: its report says so
     rec = load_fit(args.dir, require_success=False)

@@ -13,7 +13,7 @@ def pyplot() -> ModuleType:
     module
         ``matplotlib.pyplot``.
     """
-    import matplotlib
+    import matplotlib  # start-up cost: only when a figure is drawn
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

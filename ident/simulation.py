@@ -31,6 +31,8 @@ from . import phasedriver
 from .conditions import Conditions, conditions_to_json, parse_conditions
 from .errors import ManoeuvreError, UserError
 from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
+from .models.shallow_water import shallow_water_validity
+from .ships import load_ship
 
 #: units of the trajectory's columns (SimulationResult.to_pandas)
 COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
@@ -229,15 +231,13 @@ class SimulationResult:
         -------
         matplotlib.figure.Figure
         """
-        from .plots import plot_simulation
+        from .plots import plot_simulation  # the reporting layer's figure, drawn on request
 
         return plot_simulation(self, path)
 
 
 def _resolve_ship(ship, case):
     if isinstance(ship, str):
-        from .ships import load_ship
-
         return load_ship(ship, case=case)
     return ship
 
@@ -554,8 +554,6 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
     if not steady:
         notes.append("approach not steady: the approach speed and the throttle were both given")
     if cond.depth is not None:
-        from shipident.models.shallow_water import shallow_water_validity
-
         check = shallow_water_validity(U0, cond.depth, ship.const["d"], ship.L)
         notes.extend(f"shallow water: {m}" for m in check["messages"])
     x0 = ship.initial_state(U0 if protocol.start == "approach" else 0.0, u_base)
@@ -634,6 +632,6 @@ def simulate_many(ship, runs, case=None, processes=None):
     as `name[k]` columns; NaN where a run does not define one), `notes`, and `error` (the
     message of a run that could not complete, else ""). Large batches use one worker process
     per core (`processes` overrides)."""
-    from .batch import simulate_batch
+    from .batch import simulate_batch  # batch imports this module: a cycle by design
 
     return simulate_batch(ship, runs, case=case, processes=processes)
