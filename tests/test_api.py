@@ -12,6 +12,8 @@ from matplotlib.figure import Figure  # noqa: E402
 import shipident  # noqa: E402
 from shipident import FitResult, UserError  # noqa: E402
 
+pytestmark = pytest.mark.integration
+
 FREE = ["N_r", "Y_v"]
 TRUTH_FACTOR = {"N_r": 0.9, "Y_v": 1.1}
 

@@ -44,6 +44,8 @@ from shipident.ships import build_ship
 from shipident.simulation import simulate
 from shipident.trials import load_trialset
 
+pytestmark = pytest.mark.integration
+
 DEG = math.pi / 180
 RPM = {"rpm": "1940/1940"}
 

@@ -7,6 +7,8 @@ import pytest
 from shipident.cli import main
 from shipident.registry import METRICS
 
+pytestmark = pytest.mark.integration
+
 
 def run(capsys, *argv):
     code = main(list(argv))

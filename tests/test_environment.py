@@ -34,6 +34,8 @@ from shipident.models.wind import (
 )
 from shipident.ships import load_ship
 
+pytestmark = pytest.mark.integration
+
 DEG = math.pi / 180
 G = 9.81
 

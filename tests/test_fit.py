@@ -28,6 +28,8 @@ from shipident.simulation import simulate
 from shipident.synth import synth_trialset, write_synth
 from shipident.trials import load_trialset
 
+pytestmark = pytest.mark.integration
+
 FREE = ["Y_v", "Y_r", "N_v", "N_r", "N_rrr", "m_y"]
 SPECS = ["turn:35", "turn:-35", "zigzag:10/10", "zigzag:20/20"]
 QUANTITIES = ["advance_m", "transfer_m", "tactical_diameter_m", "turning_diameter_m",
@@ -35,8 +37,8 @@ QUANTITIES = ["advance_m", "transfer_m", "tactical_diameter_m", "turning_diamete
 
 
 @pytest.fixture(scope="module")
-def ship():
-    return load_ship("kvlcc2_l7")
+def ship(kvlcc2_l7):
+    return kvlcc2_l7
 
 
 @pytest.fixture(scope="module")

@@ -30,6 +30,8 @@ from shipident.ships import build_ship, load_ship
 from shipident.simulation import simulate
 from shipident.trials import load_trialset
 
+pytestmark = pytest.mark.integration
+
 DEG = math.pi / 180
 KMH = 1 / 3.6
 N_MAX = 393 / 60  # seed 002 Table 1: 393 rpm, directly driven

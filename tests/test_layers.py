@@ -145,7 +145,7 @@ def test_the_checks_see_what_they_check():
     """The walk finds the modules (and not twice through ident/models), and relative imports
     resolve to the package they name."""
     paths = [p.relative_to(ROOT).as_posix() for folder in FOLDERS for p in _python_files(folder)]
-    assert "models/ship.py" in paths and "ident/fit.py" in paths
+    assert "models/ship.py" in paths and "ident/identification/fitting.py" in paths
     assert "tests/test_layers.py" in paths
     assert not any(p.startswith(("ident/models/", "ident/trialdata/")) for p in paths)
     tree = ast.parse("from .mmg import smooth_abs\nfrom . import empirical\n"

@@ -28,6 +28,8 @@ from shipident.simulation import prepare, simulate
 from shipident.synth import synth_trialset
 from shipident.trials import parse_trialset
 
+pytestmark = pytest.mark.integration
+
 #: spec strings of every kind; a newly registered kind must add its own here
 SAMPLES = {
     "turn": ["turn:35", "turn:-20.5", "turn:0"],

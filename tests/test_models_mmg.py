@@ -13,6 +13,8 @@ from shipident.errors import UserError
 from shipident.models import Parameter, ParameterSet, known_ships
 from shipident.ships import build_ship, load_ship
 
+pytestmark = pytest.mark.integration
+
 SHIPS = ("kvlcc2_l7", "kvlcc2")
 CORE = ("u", "v", "r", "x0", "y0", "psi", "delta")
 PAPER_NAMES = ("R_0", "X_vv", "X_vr", "X_rr", "X_vvvv", "Y_v", "Y_r", "Y_vvv", "Y_vvr", "Y_vrr",
@@ -28,8 +30,8 @@ def ship(request):
 
 
 @pytest.fixture(scope="module")
-def l7():
-    return load_ship("kvlcc2_l7")
+def l7(kvlcc2_l7):
+    return kvlcc2_l7
 
 
 def state(ship, u=0.0, v=0.0, r=0.0, x0=0.0, y0=0.0, psi=0.0, delta=0.0):

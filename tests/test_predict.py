@@ -5,21 +5,16 @@ import json
 import pytest
 
 from shipident.cli import main
-from shipident.synth import synth_trialset, write_synth
+
+pytestmark = pytest.mark.integration
 
 
 @pytest.fixture(scope="module")
-def fitted(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("pred")
-    doc = synth_trialset("kvlcc2_l7", ["turn:35", "zigzag:20/20"], overrides={"N_r": -0.04},
-                         quantities=["advance_m", "tactical_diameter_m", "overshoot_deg"],
-                         noise={"advance_m": 0.3, "tactical_diameter_m": 0.3, "overshoot_deg": 1.0},
-                         seed=3)
-    path = write_synth(doc, str(tmp / "pred.yaml"))
-    out = tmp / "fit"
-    assert main(["fit", path, "--free", "N_r,Y_v", "--kinds", "simulation", "--out", str(out),
-                 "--json"]) == 0
-    return path, out
+def fitted(tmp_path_factory, twin_fit):
+    return twin_fit(tmp_path_factory.mktemp("pred"), "pred", ["turn:35", "zigzag:20/20"],
+                    {"N_r": -0.04}, ["advance_m", "tactical_diameter_m", "overshoot_deg"],
+                    noise={"advance_m": 0.3, "tactical_diameter_m": 0.3, "overshoot_deg": 1.0},
+                    seed=3)
 
 
 def test_predict_json_has_value_and_std(fitted, capsys):

@@ -10,19 +10,16 @@ import subprocess
 import pytest
 
 from shipident.cli import main
-from shipident.synth import synth_trialset, write_synth
+
+pytestmark = pytest.mark.integration
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
 @pytest.fixture(scope="module")
-def fit_dir(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("report")
-    doc = synth_trialset("kvlcc2_l7", ["turn:35", "zigzag:20/20,n=3"], overrides={"N_r": -0.042},
-                         quantities=["advance_m", "tactical_diameter_m", "overshoot_deg"])
-    path = write_synth(doc, str(tmp / "rep.yaml"))
-    out = tmp / "fit"
-    assert main(["fit", path, "--free", "N_r,Y_v", "--kinds", "simulation", "--out", str(out)]) == 0
+def fit_dir(tmp_path_factory, twin_fit):
+    _, out = twin_fit(tmp_path_factory.mktemp("report"), "rep", ["turn:35", "zigzag:20/20,n=3"],
+                      {"N_r": -0.042}, ["advance_m", "tactical_diameter_m", "overshoot_deg"])
     return out
 
 

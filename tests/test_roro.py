@@ -26,6 +26,8 @@ from shipident.ships import build_ship
 from shipident.simulation import prepare, simulate
 from shipident.trials import load_trialset
 
+pytestmark = pytest.mark.integration
+
 _SIMS = {}
 
 

@@ -10,16 +10,17 @@ import yaml
 import shipident.simulation as S
 from shipident.errors import ManoeuvreError, UserError
 from shipident.sensitivity import first_event_gradient
-from shipident.ships import load_ship
 from shipident.simulation import Integrator, simulate, simulate_many
+
+pytestmark = pytest.mark.integration
 
 U0, RPS = 1.179, 11.851462286786361  # KVLCC2 L7: SIMMAN Fn 0.142, self-propulsion at U0
 REF = yaml.safe_load((Path(__file__).parent / "data" / "kvlcc2_l7_shipmmg.yaml").read_text())
 
 
 @pytest.fixture(scope="module")
-def ship():
-    return load_ship("kvlcc2_l7")
+def ship(kvlcc2_l7):
+    return kvlcc2_l7
 
 
 @pytest.fixture(scope="module")

@@ -9,20 +9,17 @@ import pytest
 import yaml
 
 from shipident.cli import main
-from shipident.synth import synth_trialset, write_synth
+
+pytestmark = pytest.mark.integration
 
 
 @pytest.fixture(scope="module")
-def loo_dir(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("loo")
-    doc = synth_trialset("kvlcc2_l7", ["turn:35", "zigzag:20/20"], overrides={"N_r": -0.04},
-                         quantities=["advance_m", "tactical_diameter_m", "overshoot_deg"],
+def loo_dir(tmp_path_factory, twin_fit):
+    path, out = twin_fit(tmp_path_factory.mktemp("loo"), "loo", ["turn:35", "zigzag:20/20"],
+                         {"N_r": -0.04}, ["advance_m", "tactical_diameter_m", "overshoot_deg"],
                          noise={"advance_m": 0.3, "tactical_diameter_m": 0.3, "overshoot_deg": 1.0},
                          seed=5)
-    path = write_synth(doc, str(tmp / "loo.yaml"))
-    out = tmp / "fit"
     opts = ["--free", "N_r,Y_v", "--kinds", "simulation"]
-    assert main(["fit", path, *opts, "--out", str(out), "--json"]) == 0
     assert main(["study", "loo", path, *opts, "--out", str(out), "--json"]) == 0
     return path, out
 
