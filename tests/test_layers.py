@@ -4,6 +4,8 @@
   `shipident.errors` and `shipident.units`;
 * no module imports the old top-level packages `ident`, `models` or `trialdata` (one package,
   `shipident`, is installed);
+* every module of `shipident` imports only its own layer and those below (LAYERS, bottom
+  first; a module no layer names fails, so a new module is placed on purpose);
 * no Python file outside tests/ is over 700 lines.
 
 Folders map to packages as pyproject.toml's package-dir says: ident/ is `shipident`, models/
@@ -27,6 +29,21 @@ OLD_PACKAGES = ("ident", "models", "trialdata")
 #: what models/ may import of this project, besides shipident.models itself
 MODELS_MAY_IMPORT = ("shipident.errors", "shipident.units")
 MAX_LINES = 700
+#: the layers of shipident, bottom first (ARCHITECTURE.md): module names or package prefixes.
+#: The manoeuvres sit below the data layer because the trial loader parses specs; plots.py
+#: draws a SimulationResult (its `plot`) and so belongs to the simulation layer.
+LAYERS = [
+    # __version__: the constant the package's __init__ defines before it imports anything
+    ("vocabulary", ["__version__", "errors", "units", "registry", "conditions", "jsonio"]),
+    ("models", ["models"]),
+    ("manoeuvres", ["manoeuvres"]),
+    ("data", ["trials", "ships", "trialdata"]),
+    ("simulation", ["simulation", "phasedriver", "batch", "sensitivity", "plots", "synth"]),
+    ("identification", ["identification", "shooting", "predict", "compare", "studies"]),
+    ("reporting", ["report", "report_data", "report_figures", "report_html",
+                   "report_sections", "imo"]),
+    ("front", ["api", "cli", "__main__"]),
+]
 
 
 def _python_files(folder):
@@ -112,6 +129,38 @@ def test_models_import_only_the_physics_layer_errors_and_units():
                 bad.append(f"{path.relative_to(ROOT)}:{line} imports {module}")
     assert not bad, ("modules under models/ may import, of this project, only shipident.models, "
                      + ", ".join(MODELS_MAY_IMPORT) + ":\n  " + "\n  ".join(bad))
+
+
+def _layer(module):
+    """The index in LAYERS of a shipident module (dotted), or None if no layer names it."""
+    if module == PROJECT:
+        return len(LAYERS) - 1  # the package's __init__: the public front
+    rest = module[len(PROJECT) + 1:]
+    for k, (_, names) in enumerate(LAYERS):
+        if any(rest == n or rest.startswith(n + ".") for n in names):
+            return k
+    return None
+
+
+def test_every_module_imports_only_its_layer_and_those_below():
+    bad, unplaced = [], []
+    for path, package, tree in _modules():
+        if package is None:
+            continue
+        name = package if path.name == "__init__.py" else f"{package}.{path.stem}"
+        own = _layer(name)
+        if own is None:
+            unplaced.append(str(path.relative_to(ROOT)))
+            continue
+        for line, module in _imported(tree, package):
+            if _top(module) != PROJECT:
+                continue
+            target = _layer(module)
+            if target is None or target > own:
+                bad.append(f"{path.relative_to(ROOT)}:{line} ({LAYERS[own][0]}) imports {module}"
+                           f" ({'no layer' if target is None else LAYERS[target][0]})")
+    assert not unplaced, "modules no layer names (add them to LAYERS):\n  " + "\n  ".join(unplaced)
+    assert not bad, "imports from a higher layer:\n  " + "\n  ".join(bad)
 
 
 def test_no_module_imports_the_old_package_names():
