@@ -39,8 +39,24 @@ CITATIONS = (
 )
 
 
-def _kvlcc2_parameters(trial_file, particular, L, U_service):
-    """The MMG parameter set of KVLCC2. `particular(name)` gives a particular's value."""
+def kvlcc2_parameters(trial_file: str, particular, L: float, U_service: float) -> ParameterSet:
+    """The MMG parameter set of KVLCC2.
+
+    Parameters
+    ----------
+    trial_file : str
+        Where the particulars come from, as the sources cite it.
+    particular : callable
+        ``particular(name)`` gives a particular's value (unit in the name).
+    L : float
+        Length between perpendiculars (m).
+    U_service : float
+        Service speed (m/s); sets the steering-gear lag.
+
+    Returns
+    -------
+    ParameterSet
+    """
     P = Parameter
     D_P, H_R = particular("Dp_m"), particular("HR_m")
     src = f"{_ALL}, {_REF}"
@@ -174,7 +190,7 @@ def build_kvlcc2(data: ShipData, smoothing: Mapping[str, float] | None = None,
         U_service = particular("speed_m_s")
     else:
         U_service = particular("speed_kn") * KNOT
-    params = _kvlcc2_parameters(trial_file, particular, L, U_service)
+    params = kvlcc2_parameters(trial_file, particular, L, U_service)
     if speed_dependent:
         params = ParameterSet(list(params) + [q for n in speed_dependent
                                               for q in speed_dependent_parameters(n)])

@@ -45,7 +45,7 @@ from shipident.models.propulsors import (
     shaft_parameters,
 )
 from shipident.models.ship import Component
-from shipident.models.ships import _kvlcc2_parameters
+from shipident.models.ships import kvlcc2_parameters
 from shipident.ships import load_ship
 from shipident.trials import load_trialset
 
@@ -686,7 +686,7 @@ def test_corrected_four_quadrant_reproduces_the_mmg_propeller_ship(kvlcc2_known)
     def particular(k):
         return ts.particular(k, None)
 
-    params = list(_kvlcc2_parameters("trialdata/kvlcc2_l7.yaml", particular, mmg.L,
+    params = list(kvlcc2_parameters("trialdata/kvlcc2_l7.yaml", particular, mmg.L,
                                      mmg.U_service))
     extra = [q for q in shaft_parameters(D_P=mmg.params["D_P"].value, y_P=[0.0], w_P0=0.4,
                                            t_P=0.22, source="test")
