@@ -245,8 +245,3 @@ class FitResult:
             notes=list(rec.get("notes") or []), command=rec.get("command", ""),
             trialset_file=rec.get("trialset_file", ""), sources=dict(rec.get("sources") or {}),
             targets=dict(rec.get("targets") or {}), versions=rec.get("versions"))
-
-
-def write_fit(result: FitResult, out_dir: str | os.PathLike) -> str:
-    """Write DIR/fit.json (`FitResult.save`); its path."""
-    return result.save(out_dir)
