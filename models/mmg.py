@@ -36,7 +36,8 @@ import casadi as ca
 
 from .ship import Component
 
-G = 9.81  # m/s2, only to scale the smoothing widths with the ship (Froude similarity)
+G = 9.81  # m/s2: the smoothing widths scale with the ship (Froude similarity); wave and
+#            shallow-water formulas use the same value
 
 #: Smoothing widths. U_eps = 1e-3 sqrt(g L) is 0.7 % of the service speed at Fn 0.142, so the
 #: regularised U differs from U by 2.5e-5 relative there. Measured effect on KVLCC2 L7 (RK4,

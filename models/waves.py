@@ -3,34 +3,17 @@
 formula on a polygonal waterline, a draught (reflection) factor and an assumed
 motion-induced peak in lambda/L.
 
-The uniform current needs no component: `shipident.models.ship.flow` already writes the
-hydrodynamic forces on the water-relative velocities. The environment components read the
-other environment inputs (`ctx.e`, shipident.models.ship.ENV) and declare them in `env_inputs`:
-wind (`shipident.models.wind`), mean wave drift (`shipident.models.waves`) and shallow water
-(`shipident.models.shallow_water`).
-
-Conventions (those of `shipident.models.ship`): ship axes at midship, X forward, Y to
-starboard, N positive turning the bow to starboard. Wind and wave directions are where they
-come FROM, in rad, clockwise from the initial heading (pi/2 = from starboard); relative to the
-bow that is `dir - psi`. depth in m, <= 0 meaning deep water.
-
-Calm, deep water is exact: with wind_speed = wave_height = 0 and depth <= 0 every force of the
-environment components is exactly 0.0 and every shallow-water multiplier exactly 1.0, so a ship
-built with them computes the same right-hand side, to the bit, as one built without them
-(tests/test_environment.py::test_calm_deep_water_is_bit_identical). No `if_else` anywhere; the
-few switches are smooth and their widths are documented where they are defined.
-
-Units: SI; angles in rad; forces in N, moments in N m.
+The environment's conventions (axes, directions, depth), its calm-water exactness and its
+units are those of `shipident.models.wind`, whose docstring states them once.
 """
 
 import math
 
 import casadi as ca
 
+from .mmg import G
 from .parameters import Parameter
 from .ship import Component
-
-G = 9.81  # m/s2, gravity (the same value shipident.models.mmg uses)
 
 # ------------------------------------------------------------------------------------------
 # Mean wave drift in regular waves
