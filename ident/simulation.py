@@ -32,6 +32,7 @@ from .conditions import Conditions, conditions_to_json, parse_conditions
 from .errors import ManoeuvreError, UserError
 from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
 from .models.shallow_water import shallow_water_validity
+from .plots import plot_simulation
 from .ships import load_ship
 
 #: units of the trajectory's columns (SimulationResult.to_pandas)
@@ -231,8 +232,6 @@ class SimulationResult:
         -------
         matplotlib.figure.Figure
         """
-        from .plots import plot_simulation  # the reporting layer's figure, drawn on request
-
         return plot_simulation(self, path)
 
 

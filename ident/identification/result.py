@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
+import pandas as pd
 import scipy
 
 from .. import __version__
@@ -120,8 +121,6 @@ class FitResult:
         """The parameters (one row per free parameter: name, value, std, unit, bounds,
         at_bound, prior_mean, prior_std; units in ``frame.attrs["units"]``) or, with
         what="residuals", the residuals (one row per data point) as a DataFrame."""
-        import pandas as pd  # start-up cost: only where a frame is asked for
-
         if what == "residuals":
             return pd.DataFrame(self.residuals)
         if what != "parameters":
