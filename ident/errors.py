@@ -46,3 +46,8 @@ class VerificationError(ShipidentError):
     """A fit that converged but whose re-simulation disagrees with the NLP (exit 3)."""
 
     exit_code = 3
+
+
+class ShipidentWarning(UserWarning):
+    """Something the user should know that does not stop the run (a bad compiled library that
+    was rebuilt, compiled code unavailable so the virtual machine runs instead)."""

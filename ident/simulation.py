@@ -14,12 +14,7 @@ events are experimental (casadi issues 3682, 4393) and the same RK4 step is what
 multiple-shooting fit transcribes: prediction and fit then agree to round-off.
 """
 
-import hashlib
 import math
-import os
-import shutil
-import subprocess
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -27,7 +22,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from . import phasedriver
+from . import compiled, phasedriver
 from .conditions import Conditions, conditions_to_json, parse_conditions
 from .errors import ManoeuvreError, UserError
 from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
@@ -96,8 +91,10 @@ class Integrator:
 
     The functions are generated with CasADi's code generator, built once per machine with the
     system C compiler into a cache folder (SHIPIDENT_CACHE, default ~/.cache/shipident) keyed
-    by a hash of the generated source, and loaded with `casadi.external`; where no compiler is
-    available CasADi's virtual machine runs them and `compiled` is False.
+    by a hash of the generated source, checked (checksum, load test) and loaded with
+    `casadi.external` (`shipident.compiled`); where no compiler is available, or no good
+    library can be had (a ShipidentWarning says why), CasADi's virtual machine runs them and
+    `compiled` is False.
     `step(x, u, p, e, h)` and `sweep(x, u, p, e, h)` (CHUNK steps, states as nx x CHUNK) are
     FastCall wrappers; `step_function` and `sweep_function` are the CasADi Functions; `driver`
     (shipident.phasedriver, compiled into the same library; None without a compiler) runs whole
@@ -114,7 +111,7 @@ class Integrator:
         self.driver = None
         split = phasedriver.functions(step)
         lib = _compile(rhs.name() + "_integrator", [step, sweep, *split],
-                       extra=phasedriver.source(step, split))
+                       extra=phasedriver.source(step, split), symbols=("shipident_run",))
         if lib is not None:
             step, sweep = ca.external("rk4", lib), ca.external("sweep", lib)
             self.compiled = True
@@ -131,46 +128,16 @@ class Integrator:
 
 
 def _cache_dir():
-    root = os.environ.get("SHIPIDENT_CACHE") or os.path.join(
-        os.path.expanduser("~"), ".cache", "shipident")
-    os.makedirs(root, exist_ok=True)
-    return root
+    """The compiled-code cache folder (`shipident.compiled.cache_dir`)."""
+    return compiled.cache_dir()
 
 
-def _compile(name, functions, opt="-O2", extra=""):
-    """Path of a shared library holding `functions` (CasADi), or None if it cannot be built.
-    `opt` is the compiler's optimisation flag (part of the cache key) and `extra` C source
-    appended to the generated code.
-
-    The library is built in a temporary file and renamed into place, so concurrent processes
-    never load a half-written file."""
-    if os.environ.get("SHIPIDENT_NO_COMPILE"):
-        return None
-    compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
-    if compiler is None:
-        return None
-    try:
-        tmp = tempfile.mkdtemp(prefix="shipident-cg-")
-        cg = ca.CodeGenerator(f"{name}.c", {"with_header": False})
-        for f in functions:
-            cg.add(f)
-        cg.generate(tmp + os.sep)
-        src_path = os.path.join(tmp, f"{name}.c")
-        if extra:
-            with open(src_path, "a") as fh:
-                fh.write(extra)
-        with open(src_path, "rb") as fh:
-            digest = hashlib.sha256(fh.read()).hexdigest()[:20]
-        lib = os.path.join(_cache_dir(), f"{name}-{digest}{opt}.so")
-        if not os.path.exists(lib):
-            part = lib + f".{os.getpid()}.part"
-            subprocess.run([compiler, opt, "-shared", "-fPIC", "-o", part, src_path],
-                           check=True, capture_output=True, timeout=300)
-            os.replace(part, lib)
-        shutil.rmtree(tmp, ignore_errors=True)
-        return lib
-    except (OSError, subprocess.SubprocessError):
-        return None
+def _compile(name, functions, opt="-O2", extra="", symbols=()):
+    """Path of a verified shared library holding `functions` (CasADi), or None: run them in
+    CasADi's virtual machine. `opt` is the compiler's optimisation flag (part of the cache key),
+    `extra` C source appended to the generated code and `symbols` the further symbols it must
+    export. The cache, its checks and how it heals itself: `shipident.compiled.build`."""
+    return compiled.build(name, functions, opt=opt, extra=extra, symbols=symbols)
 
 
 @dataclass
