@@ -30,11 +30,13 @@ Each of these events issues one `ShipidentWarning` (one line on stderr); a heale
 none on the next run.
 """
 
+import _ctypes  # dlclose: ctypes has no public way to unload a library
 import ctypes
 import hashlib
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -161,9 +163,54 @@ def _try_in_child(lib, functions, symbols):
                 raise LibraryError(f"its function {name!r} computes other values than CasADi")
 
 
+def elf_complete(path: str) -> bool:
+    """Whether a file is a whole ELF file: its header, program and section header tables and
+    every segment lie within its bytes.
+
+    A file cut short after its program headers passes dlopen's own checks, and the process
+    then dies of SIGBUS when the loader touches the missing pages; this check catches it first.
+
+    Parameters
+    ----------
+    path : str
+        The file.
+
+    Returns
+    -------
+    bool
+        False for a file that is not ELF or is truncated.
+    """
+    with open(path, "rb") as fh:
+        data = fh.read()
+    if len(data) < 64 or data[:4] != b"\x7fELF" or data[4] not in (1, 2) or data[5] not in (1, 2):
+        return False
+    end = "<" if data[5] == 1 else ">"
+    if data[4] == 2:  # ELF64: e_phoff, e_shoff; e_phentsize, e_phnum, e_shentsize, e_shnum
+        phoff, shoff = struct.unpack_from(end + "QQ", data, 0x20)
+        phent, phnum, shent, shnum = struct.unpack_from(end + "HHHH", data, 0x36)
+        word, at_offset, at_size = end + "Q", 8, 32  # p_offset, p_filesz in a program header
+    else:
+        phoff, shoff = struct.unpack_from(end + "II", data, 0x1C)
+        phent, phnum, shent, shnum = struct.unpack_from(end + "HHHH", data, 0x2A)
+        word, at_offset, at_size = end + "I", 4, 16
+    size = len(data)
+    if phoff + phnum * phent > size or shoff + shnum * shent > size:
+        return False
+    for k in range(phnum):
+        base = phoff + k * phent
+        (offset,) = struct.unpack_from(word, data, base + at_offset)
+        (filesz,) = struct.unpack_from(word, data, base + at_size)
+        if offset + filesz > size:
+            return False
+    return True
+
+
 def _load_here(lib, functions, symbols):
-    """dlopen `lib` in this process and look up its symbols (LibraryError when it fails; a file
-    that is not a loadable library raises OSError in dlopen, it does not crash)."""
+    """dlopen `lib` in this process and look up its symbols (LibraryError when it fails). On
+    Linux the file must first be a whole ELF file (`elf_complete`): dlopen raises OSError for
+    a file that is not a library at all, but a truncated one can kill the process."""
+    if sys.platform.startswith("linux") and not elf_complete(lib):
+        raise LibraryError("it is truncated or not a shared library")
     try:
         dll = ctypes.CDLL(lib)
     except OSError as exc:
@@ -172,6 +219,10 @@ def _load_here(lib, functions, symbols):
         try:
             getattr(dll, s)
         except AttributeError:
+            # Unload it: dlopen of a path already loaded returns the old mapping, so the
+            # rebuilt library at this path would not be seen by this process otherwise.
+            if hasattr(_ctypes, "dlclose"):
+                _ctypes.dlclose(dll._handle)
             raise LibraryError(f"it lacks the symbol {s!r}") from None
 
 

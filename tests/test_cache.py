@@ -1,0 +1,266 @@
+"""The compiled-code cache heals itself (shipident.compiled).
+
+Every case runs with SHIPIDENT_CACHE in tmp_path. Most use a tiny CasADi Function (a build
+costs well under a second): a library that is truncated, random bytes, mismatches its checksum
+file, lacks a symbol, or crashes when loaded is moved aside and rebuilt once with one
+ShipidentWarning, and the next build gives none; a broken compiler (fails, writes garbage,
+writes a library that computes other values or crashes when loaded) and an unusable cache folder
+fall back to the virtual machine (build returns None) with one warning. One end-to-end case runs
+`shipident simulate` in child processes through a bad cache and checks the metrics against a
+good compiled run.
+"""
+
+import json
+import os
+import shutil
+import stat
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from shipident import compiled
+from shipident.errors import ShipidentWarning
+from shipident.simulation import simulate
+
+X = ca.SX.sym("x", 3)
+P = ca.SX.sym("p")
+TINY = ca.Function("tiny", [X, P], [ca.sin(X) * P + X ** 2])
+OTHER = ca.Function("other", [X, P], [X * P])
+ARGS = ([0.3, -1.2, 2.0], 1.7)
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """An empty cache folder in tmp_path, the default compiler."""
+    root = tmp_path / "cache"
+    monkeypatch.setenv("SHIPIDENT_CACHE", str(root))
+    monkeypatch.delenv("SHIPIDENT_NO_COMPILE", raising=False)
+    monkeypatch.delenv("CC", raising=False)
+    if compiled._compiler() is None:
+        pytest.skip("no C compiler")
+    return root
+
+
+def _quiet_build(functions=(TINY,), **kw):
+    """build() that must issue no ShipidentWarning."""
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        lib = compiled.build("tiny", list(functions), **kw)
+    assert not [w for w in seen if issubclass(w.category, ShipidentWarning)]
+    return lib
+
+
+def _value(lib):
+    """TINY at ARGS from the library (ca.external) and from the virtual machine."""
+    return np.array(ca.external("tiny", lib)(*ARGS)), np.array(TINY(*ARGS))
+
+
+def test_a_library_is_built_checked_and_reused_without_a_warning(cache):
+    lib = _quiet_build()
+    side = Path(compiled.checksum_path(lib))
+    assert side.read_text().split() == [compiled.sha256_of(lib), os.path.basename(lib)]
+    stamp = os.stat(lib).st_mtime_ns
+    assert _quiet_build() == lib
+    assert os.stat(lib).st_mtime_ns == stamp  # loaded, not rebuilt
+    got, ref = _value(lib)
+    assert np.array_equal(got, ref)
+    assert not [p for p in cache.iterdir() if p.name.endswith(".part")]
+
+
+def _seeded(cache, tmp_path, monkeypatch):
+    """A good library (and its checksum file) in `cache` that this process has not loaded: built
+    in another folder and copied. (A library this process has mapped must not be damaged in
+    place, that would crash it, and dlopen of a path already loaded returns the old mapping.)"""
+    monkeypatch.setenv("SHIPIDENT_CACHE", str(tmp_path / "seed"))
+    seed = _quiet_build()
+    monkeypatch.setenv("SHIPIDENT_CACHE", str(cache))
+    cache.mkdir(exist_ok=True)
+    lib = str(cache / os.path.basename(seed))
+    shutil.copyfile(seed, lib)
+    shutil.copyfile(compiled.checksum_path(seed), compiled.checksum_path(lib))
+    return lib
+
+
+def _truncate(lib):
+    data = Path(lib).read_bytes()
+    Path(lib).write_bytes(data[:len(data) // 2])
+
+
+def _random(lib):
+    size = Path(lib).stat().st_size
+    Path(lib).write_bytes(np.random.default_rng(1).bytes(size))
+
+
+def _flip_checksum(lib):
+    Path(compiled.checksum_path(lib)).write_text("0" * 64 + "  x.so\n")
+
+
+def _flip_a_byte(lib):
+    data = bytearray(Path(lib).read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    Path(lib).write_bytes(bytes(data))
+
+
+def _random_no_checksum(lib):
+    _random(lib)
+    os.unlink(compiled.checksum_path(lib))
+
+
+def _truncated_with_its_checksum(lib):
+    # A checksum that matches a library that does not load: the in-process load test catches it.
+    _truncate(lib)
+    Path(compiled.checksum_path(lib)).write_text(f"{compiled.sha256_of(lib)}  x.so\n")
+
+
+def _missing_symbol(lib):
+    other = compiled.build("other", [OTHER])
+    shutil.copyfile(other, lib)
+    Path(compiled.checksum_path(lib)).write_text(f"{compiled.sha256_of(lib)}  x.so\n")
+
+
+@pytest.mark.parametrize("damage, reason", [
+    (_truncate, "do not match its checksum"),
+    (_random, "do not match its checksum"),
+    (_flip_checksum, "do not match its checksum"),
+    (_flip_a_byte, "do not match its checksum"),
+    (_random_no_checksum, "fails to load"),
+    (_truncated_with_its_checksum, "truncated or not a shared library"),
+    (_missing_symbol, "lacks the symbol 'tiny'"),
+])
+def test_a_bad_library_is_moved_aside_and_rebuilt_once(cache, tmp_path, monkeypatch, damage,
+                                                       reason):
+    lib = _seeded(cache, tmp_path, monkeypatch)
+    damage(lib)
+    with pytest.warns(ShipidentWarning, match=f"was bad \\(.*{reason}.*moved aside.*rebuilt") \
+            as seen:
+        assert compiled.build("tiny", [TINY]) == lib
+    assert len([w for w in seen if issubclass(w.category, ShipidentWarning)]) == 1
+    assert os.path.exists(lib + ".bad")
+    assert compiled.sha256_of(lib) == Path(compiled.checksum_path(lib)).read_text().split()[0]
+    got, ref = _value(lib)
+    assert np.array_equal(got, ref)
+    assert _quiet_build() == lib  # healed: no warning on the next run
+
+
+def _script(tmp_path, body):
+    """A compiler stand-in: an executable shell script called as `CC OPT -shared -fPIC -o OUT
+    SRC` (so $5 is the output, $6 the source)."""
+    path = tmp_path / "cc.sh"
+    path.write_text("#!/bin/sh\n" + body + "\n")
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return str(path)
+
+
+GCC = shutil.which("gcc") or shutil.which("cc") or "gcc"
+BROKEN = {
+    "fails": ("/bin/false", "compiler /bin/false failed"),
+    "garbage": ("head -c 20000 /dev/urandom > \"$5\"", "fails to load"),
+    "empty": (": > \"$5\"", "fails to load"),
+    "wrong values": (f"sed 's/sin(/cos(/g' \"$6\" > wrong.c && exec {GCC} \"$1\" -shared -fPIC "
+                     "-o \"$5\" wrong.c", "computes other values"),
+    "crashes when loaded": (
+        "cp \"$6\" crash.c && printf '%s\\n' '#include <signal.h>' "
+        "'__attribute__((constructor)) static void si_boom(void) { raise(SIGSEGV); }' "
+        f">> crash.c && exec {GCC} \"$1\" -shared -fPIC -o \"$5\" crash.c",
+        "died of signal 11"),
+}
+
+
+@pytest.mark.parametrize("kind", list(BROKEN))
+def test_a_broken_compiler_falls_back_to_the_virtual_machine(cache, tmp_path, monkeypatch,
+                                                             kind):
+    body, reason = BROKEN[kind]
+    monkeypatch.setenv("CC", body if body.startswith("/") else _script(tmp_path, body))
+    with pytest.warns(ShipidentWarning, match=f"could not build .*{reason}.*virtual machine"):
+        assert compiled.build("tiny", [TINY]) is None
+    assert not [p for p in cache.iterdir() if p.suffix in (".so", ".part")]  # nothing trusted
+    monkeypatch.delenv("CC")
+    lib = _quiet_build()  # a working compiler afterwards: built, no warning
+    got, ref = _value(lib)
+    assert np.array_equal(got, ref)
+
+
+def test_a_bad_library_whose_rebuild_fails_falls_back(cache, tmp_path, monkeypatch):
+    lib = _seeded(cache, tmp_path, monkeypatch)
+    _truncate(lib)
+    monkeypatch.setenv("CC", "/bin/false")
+    with pytest.warns(ShipidentWarning, match="was bad .* its rebuild failed .*virtual machine"):
+        assert compiled.build("tiny", [TINY]) is None
+    monkeypatch.delenv("CC")
+    assert _quiet_build() == lib
+
+
+def test_a_library_without_a_checksum_file_is_adopted(cache):
+    lib = _quiet_build()
+    os.unlink(compiled.checksum_path(lib))  # as an older shipident left it
+    assert _quiet_build() == lib
+    assert Path(compiled.checksum_path(lib)).read_text().split()[0] == compiled.sha256_of(lib)
+
+
+@pytest.mark.parametrize("where", ["file", "under a file"])
+def test_an_unusable_cache_folder_falls_back_to_the_virtual_machine(tmp_path, monkeypatch,
+                                                                    where):
+    blocker = tmp_path / "blocker"
+    blocker.write_text("not a folder")
+    monkeypatch.setenv("SHIPIDENT_CACHE", str(blocker if where == "file" else blocker / "c"))
+    monkeypatch.delenv("SHIPIDENT_NO_COMPILE", raising=False)
+    if compiled._compiler() is None:
+        pytest.skip("no C compiler")
+    with pytest.warns(ShipidentWarning, match="cache .*blocker.* is unusable.*virtual machine"):
+        assert compiled.build("tiny", [TINY]) is None
+    assert blocker.read_text() == "not a folder"
+
+
+def _cli(env, root):
+    """`shipident simulate kvlcc2_l7 turn:35 --json` in a child process: (metrics, stderr
+    lines)."""
+    proc = subprocess.run([sys.executable, "-m", "shipident", "simulate", "kvlcc2_l7",
+                           "turn:35", "--json"], capture_output=True, text=True, timeout=900,
+                          env={**env, "SHIPIDENT_CACHE": str(root)})
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout)["metrics"], proc.stderr.strip().splitlines()
+
+
+def _same_metrics(got, ref, rel):
+    assert got.keys() == ref.keys()
+    for key, value in ref.items():
+        assert got[key] == pytest.approx(value, rel=rel, abs=1e-9), key
+
+
+@pytest.mark.integration
+def test_the_cli_heals_a_truncated_library_and_falls_back_with_a_broken_compiler(tmp_path,
+                                                                                 kvlcc2_l7):
+    if compiled._compiler() is None:
+        pytest.skip("no C compiler")
+    ref = simulate(kvlcc2_l7, "turn:35").metrics  # a good compiled run (the usual cache)
+    ref = json.loads(json.dumps(ref))
+    env = {k: v for k, v in os.environ.items() if k not in ("CC", "SHIPIDENT_NO_COMPILE")}
+    root = tmp_path / "cache"
+    # A broken compiler: the virtual machine's answer, to round-off, and one warning line.
+    metrics, err = _cli({**env, "CC": "/bin/false"}, root)
+    assert len(err) == 1 and "ShipidentWarning: could not build" in err[0], err
+    _same_metrics(metrics, ref, 1e-8)
+    # Seed the cache with the usual cache's library if it has it (saves a compile).
+    lib = Path(err[0].split("could not build ")[1].split(" (")[0])
+    usual = Path(compiled.root_name()) / lib.name
+    if usual.exists():
+        shutil.copyfile(usual, lib)
+    metrics, err = _cli(env, root)
+    assert err == []
+    _same_metrics(metrics, ref, 1e-12)
+    # Truncated (a new file in its place, as a crashed copy leaves it): rebuilt, one warning.
+    data = lib.read_bytes()
+    part = lib.with_suffix(".tmp")
+    part.write_bytes(data[:len(data) // 3])
+    os.replace(part, lib)
+    metrics, err = _cli(env, root)
+    assert len(err) == 1 and "was bad" in err[0] and "rebuilt" in err[0], err
+    _same_metrics(metrics, ref, 1e-12)
+    metrics, err = _cli(env, root)
+    assert err == []
+    _same_metrics(metrics, ref, 1e-12)
