@@ -96,9 +96,9 @@ def cache_dir() -> str:
         When the folder cannot be created (a regular file in its place or above it).
     """
     root = root_name()
+    if os.path.exists(root) and not os.path.isdir(root):
+        raise NotADirectoryError(20, "a file, not a directory", root)
     os.makedirs(root, exist_ok=True)
-    if not os.path.isdir(root):  # makedirs accepts a symbolic link to a file on some systems
-        raise NotADirectoryError(f"not a directory: {root!r}")
     return root
 
 
