@@ -40,6 +40,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import time
 import warnings
 
 import casadi as ca
@@ -291,6 +292,23 @@ def _move_aside(lib):
             pass
 
 
+def _remove_stale_parts(folder):
+    """Delete temporary files of builds that died (killed mid-compile) in `folder`: ``.part``
+    files older than twice the build's time limit."""
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return
+    limit = time.time() - 2 * TIMEOUT
+    for entry in entries:
+        try:
+            if (entry.name.startswith(".") and entry.name.endswith(".part")
+                    and entry.stat().st_mtime < limit):
+                os.unlink(entry.path)
+        except OSError:
+            pass
+
+
 def _compiler():
     return shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
 
@@ -398,6 +416,7 @@ def _cached(root, tmp, name, functions, opt, extra, symbols, compiler, fallback)
         except LibraryError as exc:
             bad = f"compiled library {lib} was bad ({exc}): moved aside to {lib}.bad"
             _move_aside(lib)
+    _remove_stale_parts(root)
     try:
         _build_into(lib, compiler, src, opt, functions, symbols)
         _load_here(lib, functions, symbols)

@@ -264,3 +264,40 @@ def test_the_cli_heals_a_truncated_library_and_falls_back_with_a_broken_compiler
     metrics, err = _cli(env, root)
     assert err == []
     _same_metrics(metrics, ref, 1e-12)
+
+
+CHILD_BUILD = """
+import casadi as ca
+from shipident import compiled
+x = ca.SX.sym("x", 3)
+p = ca.SX.sym("p")
+print(compiled.build("tiny", [ca.Function("tiny", [x, p], [ca.sin(x) * p + x ** 2])]))
+"""
+
+
+def test_concurrent_builds_of_one_library_agree(cache):
+    # Three processes build the same library at once: each in its own temporary file, all
+    # renamed to one name; the builds are byte-identical, so the checksum file matches whichever
+    # rename came last, and nobody warns.
+    env = {**os.environ, "PYTHONWARNINGS": "error::UserWarning"}
+    procs = [subprocess.Popen([sys.executable, "-c", CHILD_BUILD], env=env, text=True,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in range(3)]
+    outs = [p.communicate(timeout=300) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0, 0], outs
+    paths = {out.strip() for out, _ in outs}
+    assert len(paths) == 1 and all(err == "" for _, err in outs), outs
+    lib = paths.pop()
+    assert Path(compiled.checksum_path(lib)).read_text().split()[0] == compiled.sha256_of(lib)
+    assert sorted(p.name for p in cache.iterdir()) == sorted(
+        [os.path.basename(lib), os.path.basename(lib) + ".sha256"])
+    assert _quiet_build() == lib
+
+
+def test_temporary_files_of_a_killed_build_are_removed_when_old(cache):
+    cache.mkdir()
+    old, fresh = cache / ".tiny-x.so-dead.part", cache / ".tiny-x.so-live.part"
+    old.write_bytes(b"half a library")
+    fresh.write_bytes(b"a build under way")
+    os.utime(old, (1e9, 1e9))  # 2001: far older than any build's time limit
+    _quiet_build()
+    assert not old.exists() and fresh.exists()
