@@ -12,16 +12,18 @@ How a library comes to be trusted:
   child process: loaded (ctypes, then ``casadi.external`` of every function), every function
   evaluated at one point and the values compared with CasADi's virtual machine in this
   process. A library that does not load, lacks a symbol, crashes the child or computes other
-  values is never renamed into place. Only then is it renamed to its cache name (os.replace:
+  values is never renamed into place; one that passes is renamed to its cache name (os.replace:
   a concurrent reader never sees half a file), and its SHA-256 is written beside it in
   ``NAME.so.sha256`` (the format of ``sha256sum``, so ``sha256sum -c`` checks a cache by hand).
 * On every load the library's bytes must match its ``.sha256`` file, and it must load in this
-  process (ctypes: a truncated or foreign file raises OSError in dlopen, it does not crash) with
-  all its symbols. A library without a ``.sha256`` file (built by an older shipident, at install
-  time, or by a process that has not yet written it) is tried in a child process as a new one is,
-  and adopted (its ``.sha256`` written) when it passes.
+  process with all its symbols. On Linux it must first be a whole ELF file (`elf_complete`):
+  dlopen raises OSError for a file that is no library, but a truncated library can kill the
+  process in dlopen (SIGBUS) instead. A library without a ``.sha256`` file (built by an older
+  shipident, at install time, or by a process that has not yet written it) is tried in a child
+  process as a new one is, and adopted (its ``.sha256`` written) when it passes.
 * A library that fails any of these (checksum mismatch, does not load, symbol missing) is moved
-  aside (``NAME.so.bad``, the previous one replaced) with its ``.sha256`` file, and rebuilt once.
+  aside (``NAME.so.bad``, the previous one replaced; its ``.sha256`` file deleted) and rebuilt
+  once.
   A rebuild that fails, or a cache folder that cannot be created or written (``$SHIPIDENT_CACHE``
   a regular file, a path under one), makes `build` return None: the caller runs the same
   Functions in CasADi's virtual machine, which gives the compiled results to round-off.
@@ -67,7 +69,11 @@ for s in spec["symbols"]:
 out = {}
 for name in spec["functions"]:
     f = ca.external(name, lib)
-    res = f.call([ca.DM(f.sparsity_in(i), spec["value"]) for i in range(f.n_in())])
+    try:
+        res = f.call([ca.DM(f.sparsity_in(i), spec["value"]) for i in range(f.n_in())])
+    except RuntimeError:  # the function itself fails there (an assertion): nothing to compare
+        out[name] = None
+        continue
     out[name] = [list(r.nonzeros()) for r in res]
 sys.stdout.write(json.dumps(out))
 """
@@ -125,10 +131,15 @@ def _warn(message):
 
 
 def _trial_values(functions):
-    """Outputs (nonzeros) of each Function at the trial point, by CasADi's virtual machine."""
+    """Outputs (nonzeros) of each Function at the trial point, by CasADi's virtual machine
+    (None for a Function that fails there)."""
     out = {}
     for f in functions:
-        res = f.call([ca.DM(f.sparsity_in(i), TRIAL_VALUE) for i in range(f.n_in())])
+        try:
+            res = f.call([ca.DM(f.sparsity_in(i), TRIAL_VALUE) for i in range(f.n_in())])
+        except RuntimeError:
+            out[f.name()] = None
+            continue
         out[f.name()] = [list(r.nonzeros()) for r in res]
     return out
 
@@ -154,8 +165,14 @@ def _try_in_child(lib, functions, symbols):
     except ValueError:
         raise LibraryError("its load test gave no result") from None
     for name, ref in _trial_values(functions).items():
-        if len(got.get(name, ())) != len(ref):
-            raise LibraryError(f"its function {name!r} is missing or has other outputs")
+        if name not in got:
+            raise LibraryError(f"its function {name!r} is missing")
+        if ref is None:
+            continue  # the virtual machine fails there too: only the load is tested
+        if got[name] is None:
+            raise LibraryError(f"its function {name!r} fails where CasADi's does not")
+        if len(got[name]) != len(ref):
+            raise LibraryError(f"its function {name!r} has other outputs")
         for a, b in zip(got[name], ref):
             a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
             scale = np.max(np.abs(b[np.isfinite(b)]), initial=1.0)
@@ -336,9 +353,12 @@ def _build_into(lib, compiler, src, opt, functions, symbols):
     try:
         # Relative source path from its folder: the library's bytes then do not depend on the
         # temporary folder's name, so concurrent builds of one source write the same file.
-        proc = subprocess.run([compiler, opt, "-shared", "-fPIC", "-o", part,
-                               os.path.basename(src)], cwd=os.path.dirname(src),
-                              capture_output=True, text=True, timeout=TIMEOUT)
+        try:
+            proc = subprocess.run([compiler, opt, "-shared", "-fPIC", "-o", part,
+                                   os.path.basename(src)], cwd=os.path.dirname(src),
+                                  capture_output=True, text=True, timeout=TIMEOUT)
+        except (OSError, subprocess.SubprocessError) as exc:
+            raise LibraryError(f"the compiler {compiler} could not run ({exc})") from None
         if proc.returncode != 0:
             lines = proc.stderr.strip().splitlines()
             raise LibraryError(f"the compiler {compiler} failed (exit status {proc.returncode}"
@@ -346,8 +366,6 @@ def _build_into(lib, compiler, src, opt, functions, symbols):
         _try_in_child(part, functions, symbols)
         os.chmod(part, 0o755)
         os.replace(part, lib)
-    except subprocess.SubprocessError as exc:
-        raise LibraryError(f"the compiler {compiler} failed ({exc})") from None
     finally:
         if os.path.exists(part):
             os.unlink(part)
@@ -382,7 +400,7 @@ def build(name: str, functions: list, opt: str = "-O2", extra: str = "",
     compiler = _compiler()
     if compiler is None:
         return None
-    fallback = "using CasADi's virtual machine (slower, same results)"
+    fallback = "using CasADi's virtual machine (slower, same results to round-off)"
     try:
         root = cache_dir()
     except OSError as exc:
