@@ -12,6 +12,7 @@ good compiled run.
 
 import json
 import os
+import re
 import shutil
 import stat
 import subprocess
@@ -226,44 +227,81 @@ def _cli(env, root):
     return json.loads(proc.stdout)["metrics"], proc.stderr.strip().splitlines()
 
 
-def _same_metrics(got, ref, rel):
+def _same_metrics(got, ref):
+    # The compiled and the virtual machine's paths agree to round-off (bit for bit with gcc on
+    # x86-64); 1e-10 relative is far below a step's effect on any metric.
     assert got.keys() == ref.keys()
     for key, value in ref.items():
-        assert got[key] == pytest.approx(value, rel=rel, abs=1e-9), key
+        assert got[key] == pytest.approx(value, rel=1e-10, abs=1e-12), key
+
+
+@pytest.fixture(scope="module")
+def good_cache(tmp_path_factory, kvlcc2_l7):
+    """(env, a cache folder holding KVLCC2 L7's good integrator library, its path, the metrics
+    of turn:35 from a good compiled run)."""
+    if compiled._compiler() is None:
+        pytest.skip("no C compiler")
+    ref = json.loads(json.dumps(simulate(kvlcc2_l7, "turn:35").metrics))  # the usual cache
+    env = {k: v for k, v in os.environ.items() if k not in ("CC", "SHIPIDENT_NO_COMPILE")}
+    root = tmp_path_factory.mktemp("good") / "cache"
+    metrics, err = _cli(env, root)  # builds it
+    assert err == []
+    _same_metrics(metrics, ref)
+    (lib,) = root.glob("rhs_integrator-*.so")
+    return env, root, lib.name, ref
+
+
+def _replace(path, data):
+    # A new file in the library's place, as a crashed copy or a bad disk leaves it (damaging a
+    # library in place would also crash every process that has it loaded, this one included).
+    tmp = path.with_suffix(".tmp")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
+E2E = {
+    "truncated": (lambda lib: _replace(lib, lib.read_bytes()[:lib.stat().st_size // 3]),
+                  {}, "was bad .*checksum.* rebuilt"),
+    "random bytes": (lambda lib: _replace(lib, np.random.default_rng(2).bytes(
+        lib.stat().st_size)), {}, "was bad .*checksum.* rebuilt"),
+    "checksum mismatch": (lambda lib: Path(str(lib) + ".sha256").write_text("0" * 64 + "\n"),
+                          {}, "was bad .*checksum.* rebuilt"),
+    "random bytes, no checksum": (
+        lambda lib: (_replace(lib, np.random.default_rng(3).bytes(lib.stat().st_size)),
+                     os.unlink(str(lib) + ".sha256")), {}, "was bad .*fails to load.* rebuilt"),
+    "broken compiler": (lambda lib: (os.unlink(lib), os.unlink(str(lib) + ".sha256")),
+                        {"CC": "/bin/false"}, "could not build .*virtual machine"),
+}
 
 
 @pytest.mark.integration
-def test_the_cli_heals_a_truncated_library_and_falls_back_with_a_broken_compiler(tmp_path,
-                                                                                 kvlcc2_l7):
-    if compiled._compiler() is None:
-        pytest.skip("no C compiler")
-    ref = simulate(kvlcc2_l7, "turn:35").metrics  # a good compiled run (the usual cache)
-    ref = json.loads(json.dumps(ref))
-    env = {k: v for k, v in os.environ.items() if k not in ("CC", "SHIPIDENT_NO_COMPILE")}
+@pytest.mark.parametrize("case", list(E2E))
+def test_the_cli_heals_its_cache_or_falls_back_with_the_same_metrics(tmp_path, good_cache,
+                                                                     case):
+    env, good, name, ref = good_cache
+    damage, extra_env, pattern = E2E[case]
     root = tmp_path / "cache"
-    # A broken compiler: the virtual machine's answer, to round-off, and one warning line.
-    metrics, err = _cli({**env, "CC": "/bin/false"}, root)
-    assert len(err) == 1 and "ShipidentWarning: could not build" in err[0], err
-    _same_metrics(metrics, ref, 1e-8)
-    # Seed the cache with the usual cache's library if it has it (saves a compile).
-    lib = Path(err[0].split("could not build ")[1].split(" (")[0])
-    usual = Path(compiled.root_name()) / lib.name
-    if usual.exists():
-        shutil.copyfile(usual, lib)
-    metrics, err = _cli(env, root)
+    shutil.copytree(good, root)
+    damage(root / name)
+    metrics, err = _cli({**env, **extra_env}, root)
+    assert len(err) == 1 and "ShipidentWarning" in err[0], err
+    assert re.search(pattern, err[0]), err
+    _same_metrics(metrics, ref)
+    metrics, err = _cli(env, root)  # healed (or built with a working compiler): no warning
     assert err == []
-    _same_metrics(metrics, ref, 1e-12)
-    # Truncated (a new file in its place, as a crashed copy leaves it): rebuilt, one warning.
-    data = lib.read_bytes()
-    part = lib.with_suffix(".tmp")
-    part.write_bytes(data[:len(data) // 3])
-    os.replace(part, lib)
-    metrics, err = _cli(env, root)
-    assert len(err) == 1 and "was bad" in err[0] and "rebuilt" in err[0], err
-    _same_metrics(metrics, ref, 1e-12)
-    metrics, err = _cli(env, root)
-    assert err == []
-    _same_metrics(metrics, ref, 1e-12)
+    _same_metrics(metrics, ref)
+    assert compiled.sha256_of(root / name) == (root / (name + ".sha256")).read_text().split()[0]
+
+
+@pytest.mark.integration
+def test_the_cli_with_its_cache_path_a_file_falls_back_with_the_same_metrics(tmp_path,
+                                                                            good_cache):
+    env, _, _, ref = good_cache
+    blocker = tmp_path / "cache"
+    blocker.write_text("a file")
+    metrics, err = _cli(env, blocker)
+    assert len(err) == 1 and "is unusable (a file, not a directory)" in err[0], err
+    _same_metrics(metrics, ref)
 
 
 CHILD_BUILD = """
