@@ -28,8 +28,8 @@ How a library comes to be trusted:
   a regular file, a path under one), makes `build` return None: the caller runs the same
   Functions in CasADi's virtual machine, which gives the compiled results to round-off.
 
-Each of these events issues one `ShipidentWarning` (one line on stderr); a healed cache gives
-none on the next run.
+Each of these events issues one `ShipidentWarning` (one line on stderr; under Python's default
+filter each text once a run); a healed cache gives none on the next run.
 """
 
 import _ctypes  # dlclose: ctypes has no public way to unload a library
@@ -123,11 +123,14 @@ def checksum_path(lib: str) -> str:
     return lib + ".sha256"
 
 
+_REGISTRY = {}  # the warnings already shown (under the default filter: each text once a run)
+
+
 def _warn(message):
     # warn_explicit with the pseudo-location "shipident", line 0: Python then prints the warning
     # as one line ("shipident:0: ShipidentWarning: ..."; it finds no source line to add), and a
     # user silences it with warnings.filterwarnings("ignore", category=ShipidentWarning).
-    warnings.warn_explicit(message, ShipidentWarning, "shipident", 0)
+    warnings.warn_explicit(message, ShipidentWarning, "shipident", 0, registry=_REGISTRY)
 
 
 def _trial_values(functions):

@@ -339,3 +339,18 @@ def test_temporary_files_of_a_killed_build_are_removed_when_old(cache):
     os.utime(old, (1e9, 1e9))  # 2001: far older than any build's time limit
     _quiet_build()
     assert not old.exists() and fresh.exists()
+
+
+def test_an_unusable_cache_warns_once_a_run_under_the_default_filter(tmp_path, monkeypatch):
+    # A fit builds several libraries; with the cache unusable the user reads the reason once.
+    blocker = tmp_path / "blocker"
+    blocker.write_text("")
+    monkeypatch.setenv("SHIPIDENT_CACHE", str(blocker))
+    monkeypatch.delenv("SHIPIDENT_NO_COMPILE", raising=False)
+    if compiled._compiler() is None:
+        pytest.skip("no C compiler")
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("default")
+        assert compiled.build("tiny", [TINY]) is None
+        assert compiled.build("other", [OTHER]) is None
+    assert len([w for w in seen if issubclass(w.category, ShipidentWarning)]) == 1
