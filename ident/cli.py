@@ -15,10 +15,12 @@ from . import __version__
 from .compare import compare_trialset
 from .conditions import KEYS, parse_conditions
 from .errors import ManoeuvreError, ShipidentError, SolveError, UserError, VerificationError
+from .fitdir import check_consistent, fit_id_in, foreign_files, write_fit_record
 from .identification.fitting import fit
-from .jsonio import dump, write_atomic
+from .jsonio import dump
+from .outputs import check_output_dir, check_output_file, new_fit_id
 from .predict import FittedModel, load_fit, predictor_for
-from .report import write_report
+from .report import write_fit_dir, write_report
 from .ships import known_ships, load_ship
 from .simulation import simulate
 from .studies import leave_one_out, particulars_sensitivity, write_study
@@ -177,6 +179,8 @@ def _throttle_text(result):
 
 
 def cmd_simulate(args):
+    if args.plot:  # before any work: the figure's directory and format
+        check_output_file(args.plot, "--plot", image=True)
     cond = conditions_from_args(args)
     result = simulate(args.ship, args.manoeuvre, case=args.case, conditions=cond,
                       **overrides_from_args(args))
@@ -236,6 +240,8 @@ def fit_options(args):
 
 def cmd_fit(args):
     command = _command(args)
+    if args.out:  # before any work: DIR may be created, its parents must exist
+        check_output_dir(args.out, "--out")
     try:
         result = fit(args.trialset, quiet=args.json, **fit_options(args))
     except SolveError as exc:
@@ -244,11 +250,12 @@ def cmd_fit(args):
         raise
     result.command = command
     if args.out:
-        path = result.save(args.out)
+        # fit.json, then the figures, report.html last (shipident.fitdir: the write order)
+        path, report, notes = write_fit_dir(result.to_json(), args.out)
+        for note in notes:
+            print(f"shipident: note: {note}", file=sys.stderr)
         if not args.json:
             print(f"wrote {path}")
-        report = write_report(result.to_json(), args.out)
-        if not args.json:
             print(f"wrote {report}")
     if args.json:
         emit_json(result.to_json())
@@ -264,12 +271,15 @@ def cmd_fit(args):
 
 
 def _write_failure(args, exc):
-    """Replace DIR/fit.json by a record that says the solve failed (never a stale success)."""
-    os.makedirs(args.out, exist_ok=True)
-    path = os.path.join(args.out, "fit.json")
+    """Replace DIR/fit.json by a record that says the solve failed (never a stale success);
+    the previous fit's report and figures are removed first and its studies set aside, so
+    nothing in DIR belongs to another fit than fit.json (shipident.fitdir)."""
     rec = {"trialset": args.trialset, "success": False, "error": str(exc),
-           "solver": {**getattr(exc, "solver", {}), "success": False}}
-    write_atomic(rec, path)
+           "solver": {**getattr(exc, "solver", {}), "success": False},
+           "fit_id": new_fit_id(), "command": _command(args)}
+    _, notes = write_fit_record(rec, args.out)
+    for note in notes:
+        print(f"shipident: note: {note}", file=sys.stderr)
 
 
 def _print_fit(result):
@@ -303,6 +313,7 @@ def cmd_study(args):
     """Leave-one-trial-out or particulars sensitivity; writes DIR/loo.json or
     DIR/particulars.json and rebuilds DIR/report.html when DIR/fit.json is there. Exit 2 when
     a refit failed (the record says which), after writing the record."""
+    check_output_dir(args.out, "--out")  # before any work: DIR may be created, not its parents
     progress = None if args.json else print
     options = fit_options(args)
     if args.study == "loo":
@@ -318,9 +329,9 @@ def cmd_study(args):
         failed = [f"{r['particular'] or 'nominal'} x{r['factor']:.3g}" for r in study["runs"]
                   if not r.get("success")]
     study["command"] = _command(args)
+    study["fit_id"] = fit_id_in(args.out)  # the fit beside it (None: DIR holds no fit.json)
     path = write_study(study, args.out)
     if os.path.exists(os.path.join(args.out, "fit.json")):
-
         try:
             write_report(load_fit(args.out), args.out)
         except UserError:
@@ -354,6 +365,7 @@ def _pct(x):
 def cmd_synth(args):
     if not args.out.endswith((".yaml", ".yml")):
         raise UserError(f"--out {args.out!r}: the trial file must end in .yaml")
+    check_output_file(args.out, "--out")  # before any work
     cond = conditions_from_args(args)
     doc = synth_trialset(args.ship, split_specs(args.manoeuvres), conditions=cond.given or None,
                          overrides=overrides_from_args(args), case=args.case)
@@ -403,6 +415,8 @@ def cmd_compare(args):
 
 def cmd_predict(args):
     rec = load_fit(args.fitdir)
+    # a directory mixing two fits is refused (its report, figures or studies another fit's)
+    check_consistent(os.path.dirname(os.path.abspath(rec["_path"])), rec, "predict")
     model = FittedModel(rec, case=args.case)
     cond = conditions_from_args(args)
     overrides = overrides_from_args(args)
@@ -433,9 +447,14 @@ def cmd_predict(args):
 
 
 def cmd_report(args):
-
     # a fit whose solver did not succeed is reported too: its report says so
     rec = load_fit(args.dir, require_success=False)
+    check_output_dir(args.dir, "report", must_exist=True)  # before the report's simulations
+    # the old report and figures are being replaced; a study of another fit is left out of
+    # the new report (which says so), and named here
+    for path, other in foreign_files(args.dir, rec.get("fit_id"), report=False):
+        print(f"shipident: note: {path} belongs to fit {other}, not to fit.json's "
+              f"{rec.get('fit_id')}: left out of the report", file=sys.stderr)
     print(f"wrote {write_report(rec, args.dir)}")
     return 0
 

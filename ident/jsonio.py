@@ -1,12 +1,14 @@
 """Standard JSON out of numpy-laden records: non-finite floats become null (json.dumps would
 write NaN, which is not JSON), numpy scalars and arrays become Python numbers and lists; files
-are written to a temporary name and renamed, so a reader never sees half a file."""
+are written through `shipident.outputs` (a unique temporary file, fsynced and renamed), so a
+reader never sees half a file."""
 
 import json
 import math
-import os
 
 import numpy as np
+
+from .outputs import atomic_open
 
 
 def json_safe(obj):
@@ -33,9 +35,7 @@ def dump(obj, stream):
 
 
 def write_atomic(obj, path):
-    """Write `obj` as JSON to `path` through `path.part` and a rename."""
-    tmp = path + ".part"
-    with open(tmp, "w", encoding="utf-8") as fh:
+    """Write `obj` as JSON to `path` atomically (`shipident.outputs.atomic_open`); its path."""
+    with atomic_open(path, "w") as fh:
         dump(obj, fh)
-    os.replace(tmp, path)
     return path

@@ -4,6 +4,8 @@ non-interactive Agg backend (no screen on the machines this runs on)."""
 import math
 from types import ModuleType
 
+from .outputs import save_figure
+
 
 def pyplot() -> ModuleType:
     """matplotlib.pyplot, imported on first use (start-up cost) with the Agg backend.
@@ -24,7 +26,8 @@ def pyplot() -> ModuleType:
 def plot_simulation(result, path=None, measured=None):
     """Track (earth axes, in ship lengths) and time histories of heading, rudder, speed and yaw
     rate of a SimulationResult. `measured` is an optional list of (quantity, value) to annotate.
-    Saves a PNG to `path` if given; returns the figure."""
+    Saves it to `path` if given (.png, .pdf or .svg, atomically: `shipident.outputs`); returns
+    the figure."""
     plt = pyplot()
     df = result.trajectory
     L = result.L
@@ -67,8 +70,10 @@ def plot_simulation(result, path=None, measured=None):
     fig.text(0.01, 0.005, "; ".join(lines), fontsize=7, wrap=True)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     if path is not None:
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        try:
+            save_figure(fig, path, dpi=110)
+        finally:
+            plt.close(fig)
     return fig
 
 

@@ -19,10 +19,11 @@ sensitivity to assumed particulars); provenance.
 from __future__ import annotations
 
 import json
-import os
 from typing import TYPE_CHECKING
 
-from .report_figures import correlation_figure, residuals_figure, save_png
+from .fitdir import commit_report, write_fit_record
+from .outputs import FIT_ID_KEY
+from .report_figures import correlation_figure, embedded, png_data, residuals_figure
 from .report_html import esc, img, num, percent_change, quantity_label, table
 from .report_sections import run_sections, study_sections
 
@@ -76,36 +77,29 @@ def _label(r):
     return f"{r['trial']}:{quantity_label(r)}"
 
 
-def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str:
-    """Write report.html and figures/ for the fit record `rec` into out_dir.
+def render_report(rec: dict, data: ReportData) -> tuple[str, dict[str, bytes]]:
+    """The report of the fit record `rec` in memory: (HTML page, {figure name: PNG bytes}).
 
     Parameters
     ----------
     rec : dict
         The fit record: the fit.json dict, or a FitResult's ``to_json()``.
-    out_dir : str
-        The directory to write into (created if absent).
-    data : ReportData, optional
+    data : ReportData
         What the report shows that needs computing (`shipident.report_data.prepare_report`).
-        By default it is computed here, from `rec` and the studies found in out_dir.
 
     Returns
     -------
-    str
-        The path of report.html. A simulation that failed is stated in the report, not
-        hidden.
+    (str, dict)
+        The page (its meta ``shipident-fit-id`` is rec's fit_id) and the figures, each
+        carrying the fit_id in its PNG text; nothing is written.
     """
-    if data is None:
-        # the compute step (simulations, trial file, studies) only when none is handed over
-        from .report_data import prepare_report
-
-        data = prepare_report(rec, studies=out_dir)
-    fig_dir = os.path.join(out_dir, "figures")
-    os.makedirs(fig_dir, exist_ok=True)
+    fit_id = rec.get("fit_id")
+    figures = {}
 
     def embed(fig, name):
-        """Save `fig` as figures/NAME and return it as an embedded image."""
-        return img(save_png(fig, fig_dir, name))
+        """Render `fig` as figures/NAME and return it as an embedded image."""
+        figures[name] = png_data(fig, fit_id)
+        return img(embedded(name, figures[name]))
 
     free = rec.get("free", [])
     sections = [("Summary", _summary(rec, data)),
@@ -118,11 +112,70 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
     sections.extend(run_sections(rec, data, embed))
     sections.extend(study_sections(data))
     sections.append(("Provenance", _provenance(rec)))
-    path = os.path.join(out_dir, "report.html")
-    with open(path + ".part", "w", encoding="utf-8") as fh:
-        fh.write(_page(rec, sections))
-    os.replace(path + ".part", path)
-    return path
+    return _page(rec, sections), figures
+
+
+def _prepare(rec, studies):
+    # the compute step (simulations, trial file, studies) only when none is handed over
+    from .report_data import prepare_report
+
+    return prepare_report(rec, studies=studies)
+
+
+def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str:
+    """Write report.html and figures/ for the fit record `rec` into out_dir.
+
+    Parameters
+    ----------
+    rec : dict
+        The fit record: the fit.json dict, or a FitResult's ``to_json()``.
+    out_dir : str
+        The directory to write into (created if absent, never its parents).
+    data : ReportData, optional
+        What the report shows that needs computing (`shipident.report_data.prepare_report`).
+        By default it is computed here, from `rec` and the studies found in out_dir (a study
+        of another fit is left out, and the report says so).
+
+    Returns
+    -------
+    str
+        The path of report.html. A simulation that failed is stated in the report, not
+        hidden. The page and figures are rendered first, then written in the order of
+        `shipident.fitdir.commit_report` (a report of another fit removed first, the page
+        last), each file atomically.
+    """
+    if data is None:
+        data = _prepare(rec, out_dir)
+    html, figures = render_report(rec, data)
+    return commit_report(out_dir, rec.get("fit_id"), html, figures)
+
+
+def write_fit_dir(rec: dict, out_dir: str,
+                  data: ReportData | None = None) -> tuple[str, str, list[str]]:
+    """Write a new fit's directory: fit.json, report.html and figures/, in the order of
+    `shipident.fitdir` (render in memory; remove the old report and figures, set the old
+    studies aside; replace fit.json; write the figures, report.html last).
+
+    Parameters
+    ----------
+    rec : dict
+        The new fit's record (a FitResult's ``to_json()``, with its fit_id).
+    out_dir : str
+        The fit directory (created if absent, never its parents).
+    data : ReportData, optional
+        The computed report data; by default computed here, with no studies (the studies
+        in out_dir are of the previous fit).
+
+    Returns
+    -------
+    (str, str, list of str)
+        The paths of fit.json and report.html, and a note per study set aside.
+    """
+    if data is None:
+        data = _prepare(rec, None)
+    html, figures = render_report(rec, data)
+    fit_path, notes = write_fit_record(rec, out_dir)
+    return fit_path, commit_report(out_dir, rec.get("fit_id"), html, figures), notes
 
 
 def _summary(rec, data):
@@ -246,6 +299,7 @@ def _page(rec, sections):
     body = "".join(f"<h2>{esc(t)}</h2>{c}" for t, c in sections)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
+<meta name="{FIT_ID_KEY}" content="{esc(rec.get('fit_id') or '')}">
 <title>shipident fit report: {esc(rec.get('trialset'))}</title>
 <style>
 body {{ font-family: sans-serif; margin: 2em; max-width: 1100px; }}

@@ -167,7 +167,8 @@ def prepare_report(rec: dict, trialset: TrialSet | str | os.PathLike | None = No
         (else its trialset name) is loaded.
     studies : mapping, str or path-like, optional
         The studies: {file name: record} as `shipident.studies.read_studies` returns it, or
-        the fit directory to read them from. None: no studies (the report says not run).
+        the fit directory to read them from (a study of another fit than rec's fit_id is
+        left out, and the report says so). None: no studies (the report says not run).
 
     Returns
     -------
@@ -176,7 +177,7 @@ def prepare_report(rec: dict, trialset: TrialSet | str | os.PathLike | None = No
         cannot be simulated) recorded as text in place of what it would have given.
     """
     if studies is not None and not isinstance(studies, Mapping):
-        studies = read_studies(os.fspath(studies))
+        studies = read_studies(os.fspath(studies), rec.get("fit_id"))
     studies = studies or {}
     data = ReportData(sign_changes=sign_changes(rec.get("verification")),
                       loo=studies.get(LOO_FILE), particulars=studies.get(PARTICULARS_FILE))

@@ -1,42 +1,43 @@
 """The fit report's figures: drawn with matplotlib (imported on first use, Agg backend, by
-`shipident.plots.pyplot`), saved as DIR/figures/NAME.png and returned base64-encoded for
-embedding in report.html."""
+`shipident.plots.pyplot`), rendered to PNG bytes carrying the fit's id (written as
+DIR/figures/NAME.png by `shipident.fitdir`) and base64-encoded for embedding in report.html."""
 
 from __future__ import annotations
 
 import base64
 import io
-import os
 
 import numpy as np
 
+from .outputs import FIT_ID_KEY
 from .plots import plot_simulation, pyplot
 
 
-def save_png(fig, fig_dir: str, name: str) -> tuple[str, str]:
-    """Save the matplotlib figure `fig` as fig_dir/name (PNG, 100 dpi) and close it.
+def png_data(fig, fit_id: str | None = None) -> bytes:
+    """The matplotlib figure `fig` as PNG bytes (100 dpi), closed; `fit_id` in its text chunk.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
         The figure.
-    fig_dir : str
-        The figures directory (exists).
-    name : str
-        The file name, e.g. ``"residuals.png"``.
+    fit_id : str, optional
+        The fit it belongs to, as the PNG text ``shipident-fit-id`` (`shipident.fitdir`).
 
     Returns
     -------
-    (str, str)
-        The name and the PNG's bytes base64-encoded (ASCII).
+    bytes
+        The PNG file's content (written by `shipident.fitdir.commit_report`).
     """
     plt = pyplot()
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
+    fig.savefig(buf, format="png", dpi=100,
+                metadata={FIT_ID_KEY: fit_id} if fit_id else None)
     plt.close(fig)
-    data = buf.getvalue()
-    with open(os.path.join(fig_dir, name), "wb") as fh:
-        fh.write(data)
+    return buf.getvalue()
+
+
+def embedded(name: str, data: bytes) -> tuple[str, str]:
+    """(name, the PNG bytes base64-encoded as ASCII), as `report_html.img` takes it."""
     return name, base64.b64encode(data).decode("ascii")
 
 

@@ -29,6 +29,7 @@ from .errors import ShipidentError, UserError
 from .identification.data import fit_selection
 from .identification.fitting import fit
 from .jsonio import write_atomic
+from .outputs import write_with
 from .predict import FittedModel
 from .ships import build_ship_from
 from .trials import load_trialset
@@ -248,8 +249,8 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
             sub = os.path.join(var_dir, f"{key}_{sign * step_pct:+g}pct")
             os.makedirs(sub, exist_ok=True)
             path = os.path.join(sub, f"{ts.name}.yaml")
-            with open(path, "w", encoding="utf-8") as fh:
-                yaml.safe_dump(doc, fh, sort_keys=False, allow_unicode=True)
+            write_with(path, lambda fh, doc=doc: yaml.safe_dump(doc, fh, sort_keys=False,
+                                                                allow_unicode=True))
             runs.append(run(key, factor, path))
     return {"study": "particulars", "trialset": ts.name, "ship": ts.ship, "case": case,
             "step_pct": step_pct, "vary": list(vary), "runs": runs,
@@ -285,8 +286,16 @@ def write_study(study, out_dir):
     return write_atomic(study, os.path.join(out_dir, name))
 
 
-def read_studies(out_dir):
-    """{file name: record} of the studies present in out_dir (unreadable ones as errors)."""
+def foreign_study(rec, fit_id):
+    """The fit_id of a study record that belongs to another fit than `fit_id`, else None (a
+    record or a fit without one, written before fit_id, is not taken as another fit's)."""
+    own = rec.get("fit_id") if isinstance(rec, dict) else None
+    return own if own and fit_id and own != fit_id else None
+
+
+def read_studies(out_dir, fit_id=None):
+    """{file name: record} of the studies present in out_dir (unreadable ones as errors; with
+    `fit_id`, a study of another fit as an error that says so: it is not this fit's)."""
     found = {}
     for name in (LOO_FILE, PARTICULARS_FILE):
         path = os.path.join(out_dir, name)
@@ -296,4 +305,9 @@ def read_studies(out_dir):
                     found[name] = json.load(fh)
             except (OSError, ValueError) as exc:
                 found[name] = {"error": f"{path}: unreadable ({exc.__class__.__name__})"}
+                continue
+            other = foreign_study(found[name], fit_id)
+            if other:
+                found[name] = {"error": f"{path} belongs to fit {other}, not to this fit "
+                                        f"{fit_id} (fit.json): left out; rerun the study"}
     return found

@@ -8,6 +8,7 @@ import numpy as np
 import yaml
 
 from .errors import UserError
+from .outputs import write_with
 from .registry import METRICS
 from .ships import load_ship
 from .simulation import simulate
@@ -77,11 +78,8 @@ def synth_trialset(ship_name, manoeuvres, conditions=None, overrides=None, name=
 
 
 def write_synth(doc, path):
-    """Write a synth document to `path` (YAML, atomically); its name must match the file."""
+    """Write a synth document to `path` (YAML, atomically: `shipident.outputs`); its name must
+    match the file."""
     stem = os.path.splitext(os.path.basename(path))[0]
     doc = dict(doc, name=stem)
-    tmp = f"{path}.part"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        yaml.safe_dump(doc, fh, sort_keys=False)
-    os.replace(tmp, path)
-    return path
+    return write_with(path, lambda fh: yaml.safe_dump(doc, fh, sort_keys=False))

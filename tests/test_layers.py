@@ -34,13 +34,14 @@ MAX_LINES = 700
 #: draws a SimulationResult (its `plot`) and so belongs to the simulation layer.
 LAYERS = [
     # __version__: the constant the package's __init__ defines before it imports anything
-    ("vocabulary", ["__version__", "errors", "units", "registry", "conditions", "jsonio"]),
+    ("vocabulary", ["__version__", "errors", "units", "registry", "conditions", "outputs",
+                    "jsonio"]),
     ("models", ["models"]),
     ("manoeuvres", ["manoeuvres"]),
     ("data", ["trials", "ships", "trialdata"]),
     ("simulation", ["simulation", "phasedriver", "batch", "sensitivity", "plots", "synth"]),
     ("identification", ["identification", "shooting", "predict", "compare", "studies"]),
-    ("reporting", ["report", "report_data", "report_figures", "report_html",
+    ("reporting", ["fitdir", "report", "report_data", "report_figures", "report_html",
                    "report_sections", "imo"]),
     ("front", ["api", "cli", "__main__"]),
 ]

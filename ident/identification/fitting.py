@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import ManoeuvreError, SolveError, UserError
 from ..models.ship import Ship
+from ..outputs import new_fit_id
 from ..ships import load_ship
 from ..shooting import prepare_trial
 from ..trials import TrialSet, load_trialset
@@ -210,4 +211,4 @@ def _result(ts, ship, case, nlp, w, report, priors, start_info, notes):
                      stats.correlation, residuals, report, stats.identifiability, verification,
                      stats.chi2, stats.dof_effective, nlp.prior_weight, start_info, notes,
                      trialset_file=os.path.abspath(str(ts.file)),
-                     sources=dict(ts.sources), targets=targets)
+                     sources=dict(ts.sources), targets=targets, fit_id=new_fit_id())

@@ -14,6 +14,7 @@ import scipy
 
 from .. import __version__
 from ..jsonio import write_atomic
+from ..outputs import save_figure
 from ..predict import FittedModel, Prediction
 from .solvers.report import SolverReport
 
@@ -99,6 +100,7 @@ class FitResult:
     sources: dict = field(default_factory=dict)
     targets: dict = field(default_factory=dict)  # the trial file's fit.targets
     versions: dict | None = None  # a loaded record's; None: this process's
+    fit_id: str | None = None  # unique per fit (uuid4 hex); None: a record written before it
 
     @property
     def success(self) -> bool:
@@ -164,7 +166,7 @@ class FitResult:
                      f"{self.dof_effective:.3g}")
         fig.tight_layout()
         if path is not None:
-            fig.savefig(path, dpi=120)
+            save_figure(fig, path, fit_id=self.fit_id, dpi=120)
         return fig
 
     def predict(self, spec: str, *, case: int | None = None,
@@ -212,12 +214,14 @@ class FitResult:
             "prior_weight": self.prior_weight, "start": self.start, "notes": self.notes,
             "command": self.command, "trialset_file": self.trialset_file,
             "sources": self.sources, "targets": self.targets,
-            "versions": self.versions or versions(),
+            "versions": self.versions or versions(), "fit_id": self.fit_id,
         }
 
     def save(self, out_dir: str | os.PathLike) -> str:
-        """Write DIR/fit.json atomically (a temporary file renamed into place); its path.
-        The report is the reporting layer's (`shipident report DIR`)."""
+        """Write DIR/fit.json atomically (`shipident.outputs`: a unique temporary file, fsynced
+        and renamed into place); its path. The report is the reporting layer's (`shipident
+        report DIR`, whose `shipident.fitdir.write_fit_dir` also writes fit.json in the order
+        that keeps a directory consistent)."""
         os.makedirs(out_dir, exist_ok=True)
         return write_atomic(self.to_json(), os.path.join(out_dir, "fit.json"))
 
@@ -244,4 +248,5 @@ class FitResult:
             prior_weight=rec.get("prior_weight", 1.0), start=dict(rec.get("start") or {}),
             notes=list(rec.get("notes") or []), command=rec.get("command", ""),
             trialset_file=rec.get("trialset_file", ""), sources=dict(rec.get("sources") or {}),
-            targets=dict(rec.get("targets") or {}), versions=rec.get("versions"))
+            targets=dict(rec.get("targets") or {}), versions=rec.get("versions"),
+            fit_id=rec.get("fit_id"))
