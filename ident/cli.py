@@ -447,9 +447,9 @@ def cmd_predict(args):
 
 
 def cmd_report(args):
+    check_output_dir(args.dir, "report", must_exist=True)  # before the report's simulations
     # a fit whose solver did not succeed is reported too: its report says so
     rec = load_fit(args.dir, require_success=False)
-    check_output_dir(args.dir, "report", must_exist=True)  # before the report's simulations
     # the old report and figures are being replaced; a study of another fit is left out of
     # the new report (which says so), and named here
     for path, other in foreign_files(args.dir, rec.get("fit_id"), report=False):
