@@ -15,6 +15,7 @@ from .errors import UserError
 from .identification.fitting import fit as _fit
 from .identification.result import FitResult
 from .models.ship import Ship
+from .outputs import check_output_file
 from .predict import load_fit as _read_fit
 from .ships import build_ship_from
 from .ships import load_ship as _load_builtin
@@ -115,6 +116,8 @@ def synth(ship: str | Path, manoeuvres: Sequence[str], overrides: Mapping[str, f
         raise UserError("synth: name at least one manoeuvre")
     cond = _conditions(conditions)
     case = cond.pop("case", None)
+    if out is not None:  # before any work: its directory must exist and accept a file
+        check_output_file(out, "out")
     name = Path(out).stem if out is not None else None
     doc = synth_trialset(str(ship), list(manoeuvres), conditions=cond or None,
                          overrides=overrides, name=name, case=case)

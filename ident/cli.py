@@ -15,7 +15,7 @@ from . import __version__
 from .compare import compare_trialset
 from .conditions import KEYS, parse_conditions
 from .errors import ManoeuvreError, ShipidentError, SolveError, UserError, VerificationError
-from .fitdir import check_consistent, fit_id_in, foreign_files, write_fit_record
+from .fitdir import check_consistent, foreign_files, write_fit_record
 from .identification.fitting import fit
 from .jsonio import dump
 from .outputs import check_output_dir, check_output_file, new_fit_id
@@ -329,7 +329,6 @@ def cmd_study(args):
         failed = [f"{r['particular'] or 'nominal'} x{r['factor']:.3g}" for r in study["runs"]
                   if not r.get("success")]
     study["command"] = _command(args)
-    study["fit_id"] = fit_id_in(args.out)  # the fit beside it (None: DIR holds no fit.json)
     path = write_study(study, args.out)
     if os.path.exists(os.path.join(args.out, "fit.json")):
         try:

@@ -23,6 +23,10 @@ the new fit.json with none or some of its own figures, and report.html only once
 there. ``report DIR`` (`commit_report`) removes a report.html of another fit first, then the
 figures it will not rewrite, then writes the figures and report.html last.
 
+The module is vocabulary (below every layer): the names of a fit directory's files and how
+each carries its fit_id, so `FitResult.save` (identification), the studies and the report
+write a directory the same way.
+
 `check_consistent` is what ``report`` and ``predict`` refuse: a report, figure or study
 whose fit_id is another than fit.json's (a file without a fit_id, written before it existed,
 is not taken as another fit's).
@@ -38,13 +42,21 @@ import re
 from .errors import UserError
 from .jsonio import write_atomic
 from .outputs import FIT_ID_KEY, make_output_dir, png_text, write_bytes, write_text
-from .studies import LOO_FILE, PARTICULARS_FILE, foreign_study
 
+LOO_FILE = "loo.json"  # shipident study loo
+PARTICULARS_FILE = "particulars.json"  # shipident study particulars
 FIT_FILE = "fit.json"
 REPORT_FILE = "report.html"
 FIGURES_DIR = "figures"
 STUDY_FILES = (LOO_FILE, PARTICULARS_FILE)
 _META = re.compile(r'<meta\s+name="' + FIT_ID_KEY + r'"\s+content="([^"]*)"')
+
+
+def foreign_study(rec: dict, fit_id: str | None) -> str | None:
+    """The fit_id of a study record that belongs to another fit than `fit_id`, else None (a
+    record or a fit without one, written before fit_id, is not taken as another fit's)."""
+    own = rec.get("fit_id") if isinstance(rec, dict) else None
+    return own if own and fit_id and own != fit_id else None
 
 
 def report_fit_id(path: str) -> str | None:

@@ -18,11 +18,12 @@ from dataclasses import dataclass, field
 from .compare import CHANGE_SCORED, CHANGE_SIGNIFICANT, CHANGE_TOLERANCE, case_changes
 from .conditions import conditions_to_json
 from .errors import ShipidentError, UserError
+from .fitdir import LOO_FILE, PARTICULARS_FILE
 from .identification.verification import sign_changes
 from .imo import applicability, imo_criteria
 from .predict import FittedModel
 from .simulation import SimulationResult, simulate
-from .studies import LOO_FILE, PARTICULARS_FILE, read_studies
+from .studies import read_studies
 from .trials import Trial, TrialSet, load_trialset
 
 #: The manoeuvres of the IMO table, at the ship's service speed.

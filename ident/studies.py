@@ -26,6 +26,7 @@ import numpy as np
 import yaml
 
 from .errors import ShipidentError, UserError
+from .fitdir import LOO_FILE, PARTICULARS_FILE, fit_id_in, foreign_study
 from .identification.data import fit_selection
 from .identification.fitting import fit
 from .jsonio import write_atomic
@@ -34,8 +35,6 @@ from .predict import FittedModel
 from .ships import build_ship_from
 from .trials import load_trialset
 
-LOO_FILE = "loo.json"
-PARTICULARS_FILE = "particulars.json"
 Z_FAIL = 3.0  # |z| beyond which a left-out trial counts as not predicted
 
 
@@ -280,17 +279,13 @@ def _changes(runs, vary):
 
 
 def write_study(study, out_dir):
-    """Write a study's record into out_dir (loo.json or particulars.json); returns the path."""
+    """Write a study's record into out_dir (loo.json or particulars.json); returns the path.
+    The record gains ``fit_id``, that of out_dir's fit.json (None: there is none), unless it
+    has one (`shipident.fitdir`)."""
+    study["fit_id"] = study.get("fit_id") or fit_id_in(out_dir)
     os.makedirs(out_dir, exist_ok=True)
     name = LOO_FILE if study["study"] == "leave_one_out" else PARTICULARS_FILE
     return write_atomic(study, os.path.join(out_dir, name))
-
-
-def foreign_study(rec, fit_id):
-    """The fit_id of a study record that belongs to another fit than `fit_id`, else None (a
-    record or a fit without one, written before fit_id, is not taken as another fit's)."""
-    own = rec.get("fit_id") if isinstance(rec, dict) else None
-    return own if own and fit_id and own != fit_id else None
 
 
 def read_studies(out_dir, fit_id=None):

@@ -35,13 +35,13 @@ MAX_LINES = 700
 LAYERS = [
     # __version__: the constant the package's __init__ defines before it imports anything
     ("vocabulary", ["__version__", "errors", "units", "registry", "conditions", "outputs",
-                    "jsonio"]),
+                    "jsonio", "fitdir"]),
     ("models", ["models"]),
     ("manoeuvres", ["manoeuvres"]),
     ("data", ["trials", "ships", "trialdata"]),
     ("simulation", ["simulation", "phasedriver", "batch", "sensitivity", "plots", "synth"]),
     ("identification", ["identification", "shooting", "predict", "compare", "studies"]),
-    ("reporting", ["fitdir", "report", "report_data", "report_figures", "report_html",
+    ("reporting", ["report", "report_data", "report_figures", "report_html",
                    "report_sections", "imo"]),
     ("front", ["api", "cli", "__main__"]),
 ]

@@ -457,3 +457,51 @@ def test_a_kill_at_any_write_of_a_refit_leaves_a_consistent_directory(two_fits, 
         kills += 1
     assert finished and kills >= 10  # every step of the write order was interrupted once
     print(f"killed at {kills} file operations, each left a consistent directory")
+
+
+def test_api_synth_checks_its_output_before_simulating(tmp_path, monkeypatch):
+    import shipident.api as api
+
+    monkeypatch.setattr(api, "synth_trialset", lambda *a, **k: pytest.fail("simulated"))
+    with pytest.raises(cli.UserError, match="out .*does not exist"):
+        api.synth("kvlcc2_l7", ["turn:35"], out=tmp_path / "no" / "twin.yaml")
+
+
+@pytest.mark.integration
+def test_a_failed_fit_replaces_fit_json_and_leaves_nothing_of_the_old_fit(two_fits, tmp_path,
+                                                                         monkeypatch, capsys):
+    """The contract's failed-fit record (success: false) replaces fit.json, with its own
+    fit_id; the old report and figures go first and the old studies are set aside."""
+    path, a, _ = two_fits
+    d = tmp_path / "d"
+    shutil.copytree(a, d)
+    old = _ids(d)[0]
+    (d / "particulars.json").write_text(json.dumps({"study": "particulars", "fit_id": old}))
+
+    def failing(*args, **kw):
+        raise cli.SolveError("IPOPT: Infeasible_Problem_Detected")
+
+    monkeypatch.setattr(cli, "fit", failing)
+    assert main(["fit", path, "--out", str(d)]) == 2
+    capsys.readouterr()
+    rec = json.loads((d / "fit.json").read_text())
+    assert rec["success"] is False and re.fullmatch(r"[0-9a-f]{32}", rec["fit_id"])
+    assert rec["fit_id"] != old
+    assert not (d / "report.html").exists() and list((d / "figures").glob("*.png")) == []
+    assert (d / f"particulars.{old}.json").exists() and not (d / "particulars.json").exists()
+    assert _parts(d) == []
+
+
+@pytest.mark.integration
+def test_fitresult_save_never_leaves_another_fits_report(two_fits, tmp_path):
+    from shipident import load_fit
+
+    _, a, b = two_fits
+    d = tmp_path / "d"
+    shutil.copytree(a, d)
+    res = load_fit(b)
+    res.save(d)
+    fid, report, figs = _ids(d)
+    assert fid == res.fit_id == _ids(b)[0]
+    assert report is None and figs == {}
+    assert fitdir.foreign_files(str(d), fid) == []

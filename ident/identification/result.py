@@ -13,8 +13,8 @@ import numpy as np
 import scipy
 
 from .. import __version__
-from ..jsonio import write_atomic
-from ..outputs import save_figure
+from ..fitdir import write_fit_record
+from ..outputs import new_fit_id, save_figure
 from ..predict import FittedModel, Prediction
 from .solvers.report import SolverReport
 
@@ -220,10 +220,13 @@ class FitResult:
     def save(self, out_dir: str | os.PathLike) -> str:
         """Write DIR/fit.json atomically (`shipident.outputs`: a unique temporary file, fsynced
         and renamed into place); its path. The report is the reporting layer's (`shipident
-        report DIR`, whose `shipident.fitdir.write_fit_dir` also writes fit.json in the order
-        that keeps a directory consistent)."""
+        report DIR`). The previous fit's report and figures in DIR are removed and its studies
+        set aside first (`shipident.fitdir.write_fit_record`), so DIR never mixes two fits; a
+        result without a fit_id (a record written before it) is given one."""
+        if not self.fit_id:
+            self.fit_id = new_fit_id()
         os.makedirs(out_dir, exist_ok=True)
-        return write_atomic(self.to_json(), os.path.join(out_dir, "fit.json"))
+        return write_fit_record(self.to_json(), os.fspath(out_dir))[0]
 
     @classmethod
     def from_json(cls, rec: Mapping) -> FitResult:
