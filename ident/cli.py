@@ -15,7 +15,7 @@ from . import __version__
 from .compare import compare_trialset
 from .conditions import KEYS, parse_conditions
 from .errors import ManoeuvreError, ShipidentError, SolveError, UserError, VerificationError
-from .fitdir import check_consistent, foreign_files, write_fit_record
+from .fitdir import check_consistent, foreign_files, locked, reading, write_fit_record
 from .identification.fitting import fit
 from .jsonio import dump
 from .outputs import check_output_dir, check_output_file, new_fit_id
@@ -277,7 +277,8 @@ def _write_failure(args, exc):
     rec = {"trialset": args.trialset, "success": False, "error": str(exc),
            "solver": {**getattr(exc, "solver", {}), "success": False},
            "fit_id": new_fit_id(), "command": _command(args)}
-    _, notes = write_fit_record(rec, args.out)
+    with locked(args.out):
+        _, notes = write_fit_record(rec, args.out)
     for note in notes:
         print(f"shipident: note: {note}", file=sys.stderr)
 
@@ -413,9 +414,12 @@ def cmd_compare(args):
 
 
 def cmd_predict(args):
-    rec = load_fit(args.fitdir)
-    # a directory mixing two fits is refused (its report, figures or studies another fit's)
-    check_consistent(os.path.dirname(os.path.abspath(rec["_path"])), rec, "predict")
+    where = args.fitdir if os.path.isdir(args.fitdir) else os.path.dirname(
+        os.path.abspath(args.fitdir))
+    with reading(where):  # a writer of the directory finishes first
+        rec = load_fit(args.fitdir)
+        # a directory mixing two fits is refused (its report, figures or studies another fit's)
+        check_consistent(os.path.dirname(os.path.abspath(rec["_path"])), rec, "predict")
     model = FittedModel(rec, case=args.case)
     cond = conditions_from_args(args)
     overrides = overrides_from_args(args)

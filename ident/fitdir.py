@@ -9,7 +9,8 @@ Every file is written atomically (`shipident.outputs`). The order of the writes 
 true after a kill at any moment: a report.html never belongs to another fit than the
 fit.json beside it, and fit.json is only ever replaced whole.
 
-``fit --out DIR`` (`write_fit_dir`, and `clear_for_new_fit` for a failed fit's record):
+``fit --out DIR`` (`shipident.report.write_fit_dir`; a failed fit's record and
+`FitResult.save` take steps 2-3 alone, `write_fit_record`):
 
 1. render the new report and its figures in memory (no file touched yet);
 2. remove the old report.html, then the old figures; set aside the studies of the old fit
@@ -27,6 +28,10 @@ The module is vocabulary (below every layer): the names of a fit directory's fil
 each carries its fit_id, so `FitResult.save` (identification), the studies and the report
 write a directory the same way.
 
+Two commands writing one directory at once (two ``fit --out DIR``, a ``report DIR`` beside a
+fit) take its lock in turn (`locked`: an advisory ``flock`` on DIR/.shipident.lock, where the
+platform has one), so their sequences do not interleave and the last one wins whole.
+
 `check_consistent` is what ``report`` and ``predict`` refuse: a report, figure or study
 whose fit_id is another than fit.json's (a file without a fit_id, written before it existed,
 is not taken as another fit's).
@@ -38,6 +43,12 @@ import contextlib
 import json
 import os
 import re
+from collections.abc import Iterator
+
+try:
+    import fcntl
+except ImportError:  # not POSIX (Windows): no advisory locks, `locked` only creates DIR
+    fcntl = None
 
 from .errors import UserError
 from .jsonio import write_atomic
@@ -49,6 +60,7 @@ FIT_FILE = "fit.json"
 REPORT_FILE = "report.html"
 FIGURES_DIR = "figures"
 STUDY_FILES = (LOO_FILE, PARTICULARS_FILE)
+LOCK_FILE = ".shipident.lock"
 _META = re.compile(r'<meta\s+name="' + FIT_ID_KEY + r'"\s+content="([^"]*)"')
 
 
@@ -163,6 +175,64 @@ def check_consistent(out_dir: str, rec: dict, command: str, report: bool = True)
                         "or remove the file)")
 
 
+@contextlib.contextmanager
+def locked(out_dir: str) -> Iterator[str]:
+    """Hold the fit directory's lock (created, and DIR with it, never its parents).
+
+    Parameters
+    ----------
+    out_dir : str
+        The fit directory.
+
+    Yields
+    ------
+    str
+        out_dir. Another process or thread holding the lock is waited for. Not reentrant:
+        the functions of this module that write do not take it, their callers do.
+    """
+    make_output_dir(out_dir)
+    if fcntl is None:
+        yield out_dir
+        return
+    fd = os.open(os.path.join(out_dir, LOCK_FILE), os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield out_dir
+    finally:
+        os.close(fd)  # releases the lock
+
+
+@contextlib.contextmanager
+def reading(out_dir: str) -> Iterator[str]:
+    """Hold the fit directory's lock shared while its files are read together (`predict`):
+    a writer holding it is waited for. Nothing is created: without a lock file, or one that
+    cannot be opened, nothing is locked.
+
+    Parameters
+    ----------
+    out_dir : str
+        The fit directory.
+
+    Yields
+    ------
+    str
+        out_dir.
+    """
+    fd = None
+    if fcntl is not None:
+        try:
+            fd = os.open(os.path.join(out_dir, LOCK_FILE), os.O_RDONLY)
+        except OSError:
+            fd = None
+    try:
+        if fd is not None:
+            fcntl.flock(fd, fcntl.LOCK_SH)
+        yield out_dir
+    finally:
+        if fd is not None:
+            os.close(fd)
+
+
 def fit_id_in(out_dir: str) -> str | None:
     """The fit_id of DIR/fit.json (None: no fit.json, unreadable, or none recorded)."""
     rec = _read_json(os.path.join(out_dir, FIT_FILE))
@@ -207,7 +277,10 @@ def clear_for_new_fit(out_dir: str, fit_id: str) -> list[str]:
             continue
         stem, ext = os.path.splitext(name)
         aside = os.path.join(out_dir, f"{stem}.{old}{ext}")
-        os.replace(path, aside)
+        try:
+            os.replace(path, aside)
+        except FileNotFoundError:  # gone meanwhile (removed by hand): nothing to set aside
+            continue
         notes.append(f"{path} was a study of the previous fit {old}: set aside as {aside}")
     return notes
 
@@ -236,7 +309,8 @@ def commit_report(out_dir: str, fit_id: str | None, html: str,
     """Step 4, and all of ``report DIR``: write a rendered report of fit `fit_id`.
 
     A report.html of another fit is removed first, then every figure not rewritten or of
-    another fit; the figures are written, report.html last.
+    another fit; the figures are written, report.html last. Nothing is written when DIR's
+    fit.json is by now another fit than `fit_id` (UserError). The caller holds `locked`.
 
     Parameters
     ----------
@@ -255,6 +329,11 @@ def commit_report(out_dir: str, fit_id: str | None, html: str,
         The path of report.html.
     """
     make_output_dir(out_dir)
+    now = fit_id_in(out_dir)
+    if now and fit_id and now != fit_id:
+        raise UserError(f"{os.path.join(out_dir, FIT_FILE)} is now fit {now}, not the fit "
+                        f"{fit_id} the report was made of (another run replaced it); the "
+                        "report is not written: rerun `shipident report`")
     path = os.path.join(out_dir, REPORT_FILE)
     if report_fit_id(path) != fit_id:
         _unlink(path)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import json
 from typing import TYPE_CHECKING
 
-from .fitdir import commit_report, write_fit_record
+from .fitdir import commit_report, locked, write_fit_record
 from .outputs import FIT_ID_KEY
 from .report_figures import correlation_figure, embedded, png_data, residuals_figure
 from .report_html import esc, img, num, percent_change, quantity_label, table
@@ -147,7 +147,8 @@ def write_report(rec: dict, out_dir: str, data: ReportData | None = None) -> str
     if data is None:
         data = _prepare(rec, out_dir)
     html, figures = render_report(rec, data)
-    return commit_report(out_dir, rec.get("fit_id"), html, figures)
+    with locked(out_dir):
+        return commit_report(out_dir, rec.get("fit_id"), html, figures)
 
 
 def write_fit_dir(rec: dict, out_dir: str,
@@ -174,8 +175,9 @@ def write_fit_dir(rec: dict, out_dir: str,
     if data is None:
         data = _prepare(rec, None)
     html, figures = render_report(rec, data)
-    fit_path, notes = write_fit_record(rec, out_dir)
-    return fit_path, commit_report(out_dir, rec.get("fit_id"), html, figures), notes
+    with locked(out_dir):  # another writer of out_dir waits: the sequences never interleave
+        fit_path, notes = write_fit_record(rec, out_dir)
+        return fit_path, commit_report(out_dir, rec.get("fit_id"), html, figures), notes
 
 
 def _summary(rec, data):

@@ -505,3 +505,63 @@ def test_fitresult_save_never_leaves_another_fits_report(two_fits, tmp_path):
     assert fid == res.fit_id == _ids(b)[0]
     assert report is None and figs == {}
     assert fitdir.foreign_files(str(d), fid) == []
+
+
+@pytest.mark.integration
+def test_two_fits_into_one_directory_at_once_leave_one_whole_fit(two_fits, tmp_path,
+                                                                 monkeypatch):
+    """Two writers of one fit directory (threads standing in for two `fit --out DIR`) take
+    its lock in turn: after each race the directory holds one fit, whole, and a reader in
+    between never sees two fits."""
+    from shipident.report import render_report, write_fit_dir
+    from shipident.report_data import prepare_report
+
+    _, a, b = two_fits
+    recs = [json.loads((p / "fit.json").read_text()) for p in (a, b)]
+    data = {r["fit_id"]: prepare_report(r) for r in recs}
+    rendered = {r["fit_id"]: render_report(r, data[r["fit_id"]]) for r in recs}
+    monkeypatch.setattr("shipident.report.render_report",
+                        lambda rec, data: rendered[rec["fit_id"]])
+    d = tmp_path / "d"
+    shutil.copytree(a, d)
+    mixed, seen = [], [0]
+    stop = threading.Event()
+
+    def reader():
+        while not stop.is_set():
+            try:
+                with fitdir.reading(str(d)):  # as predict reads a directory
+                    rec = json.loads((d / "fit.json").read_text())
+                    bad = fitdir.foreign_files(str(d), rec["fit_id"])
+                    rid = fitdir.report_fit_id(str(d / "report.html"))
+                    if bad or rid not in (None, rec["fit_id"]):
+                        mixed.append((bad, rid))
+                seen[0] += 1
+            except (OSError, ValueError) as exc:
+                mixed.append(repr(exc))
+
+    errors = []
+
+    def write(rec):
+        try:
+            write_fit_dir(rec, str(d), data[rec["fit_id"]])
+        except Exception as exc:  # reported below: a writer must not die silently
+            errors.append(repr(exc))
+
+    r = threading.Thread(target=reader)
+    r.start()
+    try:
+        for _ in range(8):
+            writers = [threading.Thread(target=write, args=(rec,)) for rec in recs]
+            for w in writers:
+                w.start()
+            for w in writers:
+                w.join()
+            fid, report, figs = _ids(d)
+            assert report == fid and set(figs.values()) == {fid}
+    finally:
+        stop.set()
+        r.join()
+    assert errors == []
+    assert seen[0] > 0 and mixed == []
+    assert _parts(d) == []

@@ -13,7 +13,7 @@ import numpy as np
 import scipy
 
 from .. import __version__
-from ..fitdir import write_fit_record
+from ..fitdir import locked, write_fit_record
 from ..outputs import new_fit_id, save_figure
 from ..predict import FittedModel, Prediction
 from .solvers.report import SolverReport
@@ -226,7 +226,8 @@ class FitResult:
         if not self.fit_id:
             self.fit_id = new_fit_id()
         os.makedirs(out_dir, exist_ok=True)
-        return write_fit_record(self.to_json(), os.fspath(out_dir))[0]
+        with locked(os.fspath(out_dir)):
+            return write_fit_record(self.to_json(), os.fspath(out_dir))[0]
 
     @classmethod
     def from_json(cls, rec: Mapping) -> FitResult:
