@@ -26,15 +26,15 @@ import numpy as np
 import yaml
 
 from .errors import ShipidentError, UserError
+from .fitdir import LOO_FILE, PARTICULARS_FILE, fit_id_in, foreign_study
 from .identification.data import fit_selection
 from .identification.fitting import fit
 from .jsonio import write_atomic
+from .outputs import write_with
 from .predict import FittedModel
 from .ships import build_ship_from
 from .trials import load_trialset
 
-LOO_FILE = "loo.json"
-PARTICULARS_FILE = "particulars.json"
 Z_FAIL = 3.0  # |z| beyond which a left-out trial counts as not predicted
 
 
@@ -248,8 +248,8 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
             sub = os.path.join(var_dir, f"{key}_{sign * step_pct:+g}pct")
             os.makedirs(sub, exist_ok=True)
             path = os.path.join(sub, f"{ts.name}.yaml")
-            with open(path, "w", encoding="utf-8") as fh:
-                yaml.safe_dump(doc, fh, sort_keys=False, allow_unicode=True)
+            write_with(path, lambda fh, doc=doc: yaml.safe_dump(doc, fh, sort_keys=False,
+                                                                allow_unicode=True))
             runs.append(run(key, factor, path))
     return {"study": "particulars", "trialset": ts.name, "ship": ts.ship, "case": case,
             "step_pct": step_pct, "vary": list(vary), "runs": runs,
@@ -279,14 +279,18 @@ def _changes(runs, vary):
 
 
 def write_study(study, out_dir):
-    """Write a study's record into out_dir (loo.json or particulars.json); returns the path."""
+    """Write a study's record into out_dir (loo.json or particulars.json); returns the path.
+    The record gains ``fit_id``, that of out_dir's fit.json (None: there is none), unless it
+    has one (`shipident.fitdir`)."""
+    study["fit_id"] = study.get("fit_id") or fit_id_in(out_dir)
     os.makedirs(out_dir, exist_ok=True)
     name = LOO_FILE if study["study"] == "leave_one_out" else PARTICULARS_FILE
     return write_atomic(study, os.path.join(out_dir, name))
 
 
-def read_studies(out_dir):
-    """{file name: record} of the studies present in out_dir (unreadable ones as errors)."""
+def read_studies(out_dir, fit_id=None):
+    """{file name: record} of the studies present in out_dir (unreadable ones as errors; with
+    `fit_id`, a study of another fit as an error that says so: it is not this fit's)."""
     found = {}
     for name in (LOO_FILE, PARTICULARS_FILE):
         path = os.path.join(out_dir, name)
@@ -296,4 +300,9 @@ def read_studies(out_dir):
                     found[name] = json.load(fh)
             except (OSError, ValueError) as exc:
                 found[name] = {"error": f"{path}: unreadable ({exc.__class__.__name__})"}
+                continue
+            other = foreign_study(found[name], fit_id)
+            if other:
+                found[name] = {"error": f"{path} belongs to fit {other}, not to this fit "
+                                        f"{fit_id} (fit.json): left out; rerun the study"}
     return found

@@ -34,7 +34,8 @@ MAX_LINES = 700
 #: draws a SimulationResult (its `plot`) and so belongs to the simulation layer.
 LAYERS = [
     # __version__: the constant the package's __init__ defines before it imports anything
-    ("vocabulary", ["__version__", "errors", "units", "registry", "conditions", "jsonio"]),
+    ("vocabulary", ["__version__", "errors", "units", "registry", "conditions", "outputs",
+                    "jsonio", "fitdir"]),
     ("models", ["models"]),
     ("manoeuvres", ["manoeuvres"]),
     ("data", ["trials", "ships", "trialdata"]),
