@@ -4,6 +4,35 @@ Contract (docs/cli.md, "Exit codes"): 1 user error, 2 a manoeuvre that cannot
 complete or a solve that did not converge, 3 a fit that converged but failed verification.
 """
 
+import reprlib
+
+_REPR = reprlib.Repr()
+_REPR.maxstring = 60
+_REPR.maxother = 60
+_REPR.maxlist = _REPR.maxdict = _REPR.maxtuple = _REPR.maxset = 4
+_REPR.maxlevel = 2
+
+
+def short_repr(value: object) -> str:
+    """repr of `value` cut to about 80 characters (a message never formats an unbounded
+    value: an expanded alias bomb would take minutes and gigabytes to print).
+
+    Parameters
+    ----------
+    value : object
+        Anything a document can hold.
+
+    Returns
+    -------
+    str
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        return f"<an integer of about {int(value.bit_length() * 0.30103)} digits>"
+    try:
+        return _REPR.repr(value)
+    except (ValueError, RecursionError):  # an int beyond Python's digit limit, deep nesting
+        return f"<a {type(value).__name__}>"
+
 
 class ShipidentError(Exception):
     """Base of every error a user can cause; the CLI prints it on one line, never a traceback."""

@@ -13,12 +13,14 @@ from importlib import resources
 from pathlib import Path
 
 import yaml
+from yaml.constructor import ConstructorError
 
 from .conditions import Conditions, conditions_to_json, parse_conditions
-from .errors import TrialDataError, UserError
+from .errors import TrialDataError, UserError, short_repr
 from .manoeuvres import Manoeuvre, parse_spec
 from .registry import METRICS
 from .units import convert, dimension
+from .yamlload import YamlLimitError, load_yaml
 
 KINDS = ("sea_trial", "simulation", "estimate")
 #: A case study's acceptance targets (fit.targets), checked in its report: chi-square per
@@ -32,6 +34,10 @@ _POSITIVE_SUFFIXES = ("_m", "_m2", "_m3", "_t", "_kg", "_kg_m3", "_kW", "_kn", "
 # Registry unit -> the dimension a unit as written must have.
 _REGISTRY_DIMENSION = {"m": "length", "s": "time", "deg": "angle", "%": "percent",
                        "m/s": "speed", "-": "ratio"}
+#: a measurement sigma below this fraction of its value (or of 1 registry unit, for a value
+#: below 1) is refused: no trial measures to a millionth, and such a weight makes the fit's
+#: normal equations singular in floating point
+SIGMA_REL_MIN = 1e-6
 _RANGES = {"deg": (-360.0, 360.0), "%": (-100.0, 200.0), "m": (0.0, 1e6), "s": (0.0, 1e6),
            "m/s": (0.0, 100.0), "-": (-10.0, 10.0)}
 
@@ -96,7 +102,7 @@ class TrialSet:
         if case is not None and case in self.cases and name in self.cases[case].changes:
             return self.cases[case].changes[name].value
         if name not in self.particulars:
-            raise UserError(f"{self.file}: ship {self.ship!r} has no particular {name!r}")
+            raise UserError(f"{self.file}: ship {short_repr(self.ship)} has no particular {short_repr(name)}")
         return self.particulars[name].value
 
     def trial(self, trial_id):
@@ -105,7 +111,7 @@ class TrialSet:
             if t.id == trial_id:
                 return t
         ids = ", ".join(t.id for t in self.trials)
-        raise UserError(f"{self.file}: no trial {trial_id!r}; trials: {ids}")
+        raise UserError(f"{self.file}: no trial {short_repr(trial_id)}; trials: {ids}")
 
     def records(self):
         """One JSON-ready record per reported quantity, as `shipident trials show --json`."""
@@ -142,7 +148,7 @@ def resolve(name_or_path):
         return path
     if text in list_trialsets():
         return Path(str(_trialdata_dir() / f"{text}.yaml"))
-    raise UserError(f"unknown trial set {text!r}; known: {', '.join(list_trialsets())}")
+    raise UserError(f"unknown trial set {short_repr(text)}; known: {', '.join(list_trialsets())}")
 
 
 def load_trialset(name_or_path):
@@ -163,12 +169,39 @@ def load_trialset(name_or_path):
 def parse_trialset(text, path="<string>"):
     """Validate the YAML `text` of a trial set; `path` names it in error messages."""
     try:
-        doc = yaml.safe_load(text)
+        doc = load_yaml(text)
+    except YamlLimitError as exc:
+        raise TrialDataError(path, None, None, f"is refused: it {exc}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None)
+        if isinstance(exc, ConstructorError) and problem:
+            raise TrialDataError(path, None, None, f"is refused{where}: {problem}") from None
         raise TrialDataError(path, None, None, f"is not valid YAML{where}") from None
     return _Validator(path).trialset(doc)
+
+
+_PARAMETER_NAMES = {}  # ship name -> its parameter names over all its cases
+
+
+def _parameter_names(ts):
+    """The parameter names of the built-in ship `ts.ship` (over all the set's cases), or None
+    when it is not a built-in ship or cannot be built from this file (the fit says why)."""
+    # shipident.ships imports this module (it builds ships from trial sets): imported here
+    from .ships import build_ship_from, known_ships
+
+    if ts.ship not in known_ships():
+        return None
+    if ts.ship not in _PARAMETER_NAMES:
+        names = set()
+        try:
+            for case in sorted(ts.cases) or [None]:
+                names |= set(build_ship_from(ts, case).params.names)
+        except UserError:
+            return None
+        _PARAMETER_NAMES[ts.ship] = names
+    return _PARAMETER_NAMES[ts.ship]
 
 
 class _Validator:
@@ -185,7 +218,7 @@ class _Validator:
             self.fail(entry, fld, f"must be a mapping, got {type(value).__name__}")
         for key in value:
             if not isinstance(key, (str, int)) or isinstance(key, bool):
-                self.fail(entry, fld, f"has a key {key!r} that is not a name")
+                self.fail(entry, fld, f"has a key {short_repr(key)} that is not a name")
         return value
 
     def text(self, value, entry, fld, required=True):
@@ -198,9 +231,9 @@ class _Validator:
 
     def number(self, value, entry, fld):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(entry, fld, f"must be a number, got {value!r}")
+            self.fail(entry, fld, f"must be a number, got {short_repr(value)}")
         if not math.isfinite(value):
-            self.fail(entry, fld, f"must be finite, got {value!r}")
+            self.fail(entry, fld, f"must be finite, got {short_repr(value)}")
         return float(value)
 
     def require(self, doc, key, entry):
@@ -214,17 +247,17 @@ class _Validator:
             self.fail(None, None, f"must be a mapping at the top level, got {type(doc).__name__}")
         schema = self.require(doc, "schema", "top level")
         if schema != 1:
-            self.fail("top level", "schema", f"unsupported schema version {schema!r} (expected 1)")
+            self.fail("top level", "schema", f"unsupported schema version {short_repr(schema)} (expected 1)")
         name = self.text(self.require(doc, "name", "top level"), "top level", "name")
         if name != self.stem and self.stem != "<string>":
-            self.fail("top level", "name", f"{name!r} must equal the file name {self.stem!r}")
+            self.fail("top level", "name", f"{short_repr(name)} must equal the file name {short_repr(self.stem)}")
         ship = self.text(self.require(doc, "ship", "top level"), "top level", "ship")
         title = self.text(self.require(doc, "title", "top level"), "top level", "title")
         sources = self.mapping(self.require(doc, "sources", "top level"), "top level", "sources")
         for key, val in sources.items():
             self.text(val, "sources", str(key))
         if "particulars" not in doc or doc["particulars"] is None:
-            self.fail("top level", "particulars", f"ship {ship!r} has no particulars")
+            self.fail("top level", "particulars", f"ship {short_repr(ship)} has no particulars")
         particulars = self.particulars(doc["particulars"], "particulars")
         for req in REQUIRED_PARTICULARS:
             if req not in particulars:
@@ -235,7 +268,7 @@ class _Validator:
         length_unit = doc.get("length_unit", "Lpp_m")
         if (not isinstance(length_unit, str) or length_unit not in particulars
                 or not isinstance(particulars[length_unit].value, float)):
-            self.fail("top level", "length_unit", f"{length_unit!r} is not a numeric particular")
+            self.fail("top level", "length_unit", f"{short_repr(length_unit)} is not a numeric particular")
         cases = self.cases(doc.get("cases"), particulars)
         readings = doc.get("readings") or []
         if not isinstance(readings, list) or not all(isinstance(r, str) for r in readings):
@@ -256,6 +289,8 @@ class _Validator:
                 self.fail(f"trial {trial.id}", "id", "is duplicated (trial ids must be unique)")
             seen.add(trial.id)
             ts.trials.append(trial)
+        self.fit_references(fit, ts)
+        self.fit_names(fit, ts)
         return ts
 
     def fit_section(self, raw):
@@ -284,18 +319,22 @@ class _Validator:
         for item in raw.get("soft") or []:
             tid, _, qty = item.partition(":")
             if not tid or qty not in METRICS:
-                self.fail("fit", "soft", f"{item!r} is not TRIAL:QUANTITY with a registry quantity")
+                self.fail("fit", "soft", f"{short_repr(item)} is not TRIAL:QUANTITY with a registry quantity")
         for kind in raw.get("kinds") or []:
             if kind not in KINDS:
-                self.fail("fit", "kinds", f"unknown kind {kind!r} ({', '.join(KINDS)})")
+                self.fail("fit", "kinds", f"unknown kind {short_repr(kind)} ({', '.join(KINDS)})")
         for name, prior in self.mapping(raw.get("priors") or {}, "fit", "priors").items():
             prior = self.mapping(prior, "fit", f"priors.{name}")
             bad = set(map(str, prior)) - {"mean", "std", "rel"}
             if bad:
                 self.fail("fit", f"priors.{name}", f"unknown keys {sorted(bad)} (mean, std, rel)")
+            if str(name).startswith("u0:"):
+                self.approach_prior(str(name), prior)
+                continue
+            if "mean" in prior:
+                self.number(prior["mean"], "fit", f"priors.{name}.mean")
             for k in ("std", "rel"):
-                if k in prior and not (isinstance(prior[k], str) or self.number(
-                        prior[k], "fit", f"priors.{name}.{k}") > 0):
+                if k in prior and not self.number(prior[k], "fit", f"priors.{name}.{k}") > 0:
                     self.fail("fit", f"priors.{name}.{k}", "must be positive")
         for qname, sig in self.mapping(raw.get("sigma") or {}, "fit", "sigma").items():
             if qname not in METRICS:
@@ -303,6 +342,60 @@ class _Validator:
             if not self.number(sig, "fit", f"sigma.{qname}") > 0:
                 self.fail("fit", f"sigma.{qname}", "must be positive")
         return raw
+
+    def approach_prior(self, name, prior):
+        """A `u0:TRIAL: {mean, std}` prior: both given, speeds in m/s or with a unit."""
+        fld = f"priors.{name}"
+        for k in ("mean", "std"):
+            if k not in prior or prior[k] is None:
+                self.fail("fit", f"{fld}.{k}", "is required (an approach-speed prior needs "
+                          "mean and std)")
+            if isinstance(prior[k], bool) or not isinstance(prior[k], (int, float, str)):
+                self.fail("fit", f"{fld}.{k}", f"must be a speed, got {short_repr(prior[k])}")
+            try:
+                speed = parse_conditions({"u0": prior[k]}).u0
+            except UserError as exc:
+                self.fail("fit", f"{fld}.{k}", str(exc).replace("condition 'u0': ", ""))
+            if k == "std" and not speed > 0:
+                self.fail("fit", f"{fld}.std", "must be positive")
+
+    def fit_references(self, fit, ts):
+        """The fit section's trial ids (u0:TRIAL, forward, soft) name trials of the set, and a
+        soft record's quantity is measured in its trial."""
+        ids = {t.id: t for t in ts.trials}
+        known = ", ".join(ids) or "none"
+        for name in fit.get("priors") or {}:
+            if str(name).startswith("u0:") and str(name)[3:] not in ids:
+                self.fail("fit", f"priors.{name}",
+                          f"names no trial of the set (trials: {short_repr(known)})")
+        for tid in fit.get("forward") or []:
+            if tid not in ids:
+                self.fail("fit", "forward",
+                          f"no trial {short_repr(tid)} (trials: {short_repr(known)})")
+        for item in fit.get("soft") or []:
+            tid, _, qty = item.partition(":")
+            if tid not in ids:
+                self.fail("fit", "soft", f"{short_repr(item)}: no trial {short_repr(tid)} "
+                          f"(trials: {short_repr(known)})")
+            if qty not in {q.quantity for q in ids[tid].measured}:
+                self.fail("fit", "soft", f"{short_repr(item)}: trial {tid} measures no {qty}")
+
+    def fit_names(self, fit, ts):
+        """Names in fit.free and fit.priors are parameters of the ship (any of its cases)."""
+        names = set(fit.get("free") or []) | {
+            str(n) for n in fit.get("priors") or {} if not str(n).startswith("u0:")}
+        if not names:
+            return
+        known = _parameter_names(ts)
+        if known is None:
+            return
+        for key in ("free", "priors"):
+            for name in fit.get(key) or []:
+                if str(name).startswith("u0:") or str(name) in known:
+                    continue
+                fld = "free" if key == "free" else f"priors.{name}"
+                self.fail("fit", fld, f"ship {ts.ship!r} has no parameter "
+                          f"{short_repr(str(name))} (`shipident params {ts.ship}` lists them)")
 
     def particular(self, raw, entry, fld):
         raw = self.mapping(raw, entry, fld)
@@ -362,7 +455,7 @@ class _Validator:
         raw = self.mapping(raw, entry, None)
         tid = raw.get("id")
         if not isinstance(tid, str) or not _ID_RE.match(tid):
-            self.fail(entry, "id", f"must match [A-Za-z0-9_.-]+, got {tid!r}")
+            self.fail(entry, "id", f"must match [A-Za-z0-9_.-]+, got {short_repr(tid)}")
         entry = f"trial {tid}"
         unknown = set(raw) - {"id", "manoeuvre", "conditions", "case", "title", "note", "measured"}
         if unknown:
@@ -380,7 +473,7 @@ class _Validator:
         if ts.cases:
             if isinstance(case, bool) or not isinstance(case, int) or case not in ts.cases:
                 self.fail(entry, "case",
-                          f"must be one of the set's cases {sorted(ts.cases)}, got {case!r}")
+                          f"must be one of the set's cases {sorted(ts.cases)}, got {short_repr(case)}")
         elif case is not None:
             self.fail(entry, "case", "the set has no cases")
         title = self.text(raw.get("title"), entry, "title", required=False)
@@ -405,7 +498,7 @@ class _Validator:
             self.fail(entry, None, f"unknown keys {sorted(map(str, unknown))}")
         name = self.require(raw, "quantity", entry)
         if not isinstance(name, str) or name not in METRICS:
-            self.fail(entry, "quantity", f"unknown quantity {name!r} (not a registry name)")
+            self.fail(entry, "quantity", f"unknown quantity {short_repr(name)} (not a registry name)")
         if name not in spec.produces:
             self.fail(entry, "quantity", f"{name} is not produced by a {spec.kind} manoeuvre")
         metric = METRICS[name]
@@ -414,13 +507,13 @@ class _Validator:
         try:
             dim = dimension(unit)
         except UserError:
-            self.fail(entry, "unit", f"unknown unit {unit!r}")
+            self.fail(entry, "unit", f"unknown unit {short_repr(unit)}")
         if dim != _REGISTRY_DIMENSION[metric.unit]:
             self.fail(entry, "unit",
-                      f"{unit!r} is not a unit of {name} (registry unit {metric.unit})")
+                      f"{short_repr(unit)} is not a unit of {name} (registry unit {metric.unit})")
         kind = self.require(raw, "kind", entry)
         if kind not in KINDS:
-            self.fail(entry, "kind", f"must be one of {', '.join(KINDS)}, got {kind!r}")
+            self.fail(entry, "kind", f"must be one of {', '.join(KINDS)}, got {short_repr(kind)}")
         source = self.text(self.require(raw, "source", entry), entry, "source")
         note = self.text(raw.get("note"), entry, "note", required=False)
         value = self.require(raw, "value", entry)
@@ -472,6 +565,11 @@ class _Validator:
                     self.fail(entry, "sigma_pct", "is a percentage of a zero value")
             else:
                 sigma = None
+            if sigma is not None and not sigma >= SIGMA_REL_MIN * max(abs(target), 1.0):
+                self.fail(entry, "sigma_pct" if sigma_pct is not None else "sigma",
+                          f"{sigma:.3g} {metric.unit} is below {SIGMA_REL_MIN:g} of the value "
+                          f"{target:g} {metric.unit}: no measurement is that exact (a fit "
+                          "would weight it without limit)")
             # Keep the number as written (13 stays 13, 22.15 stays 22.15) for `trials show`.
             out.append(Quantity(name, idx, written, unit, target, sigma, kind, source, note))
         return out

@@ -37,7 +37,7 @@ LAYERS = [
     ("vocabulary", ["__version__", "errors", "units", "registry", "conditions", "jsonio"]),
     ("models", ["models"]),
     ("manoeuvres", ["manoeuvres"]),
-    ("data", ["trials", "ships", "trialdata"]),
+    ("data", ["yamlload", "trials", "ships", "trialdata"]),
     ("simulation", ["simulation", "phasedriver", "batch", "sensitivity", "plots", "synth"]),
     ("identification", ["identification", "shooting", "predict", "compare", "studies"]),
     ("reporting", ["report", "report_data", "report_figures", "report_html",

@@ -335,5 +335,5 @@ def test_fit_soft_and_forward_select_their_trials(tmp_path):
     assert soft[0].sigma == pytest.approx(0.3 * 300.0)  # 3 L of the 100 m ship, 30 %
     for key in ("soft", "forward"):
         doc["fit"] = {key: ["nope:advance_m" if key == "soft" else "nope"]}
-        with pytest.raises(UserError, match=f"fit.{key}: .*no trial 'nope'"):
+        with pytest.raises(UserError, match=f"fit: field '{key}': .*no trial 'nope'"):
             fit_selection(load(doc, tmp_path))
