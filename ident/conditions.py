@@ -43,15 +43,15 @@ class Conditions:
 
 def _num(value, key, lo=None, hi=None, allow_zero=True):
     if isinstance(value, bool):
-        raise UserError(f"condition {short_repr(key)}: {short_repr(value)} is not a number")
+        raise UserError(f"condition {key!r}: {short_repr(value)} is not a number")
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise UserError(f"condition {short_repr(key)}: {short_repr(value)} is not a number") from None
+        raise UserError(f"condition {key!r}: {short_repr(value)} is not a number") from None
     if not math.isfinite(x):
-        raise UserError(f"condition {short_repr(key)}: value must be finite, got {short_repr(value)}")
+        raise UserError(f"condition {key!r}: value must be finite, got {short_repr(value)}")
     if lo is not None and x < lo or hi is not None and x > hi or (not allow_zero and x == 0):
-        raise UserError(f"condition {short_repr(key)}: {x:g} is outside its range [{lo}, {hi}]")
+        raise UserError(f"condition {key!r}: {x:g} is outside its range [{lo}, {hi}]")
     return x
 
 
@@ -61,7 +61,8 @@ def _per_shaft(value, key, lo, hi):
     else:
         parts = str(value).split("/")
     if not parts or len(parts) > 8:
-        raise UserError(f"condition {short_repr(key)}: expected VALUE or VALUE/VALUE/..., got {short_repr(value)}")
+        raise UserError(f"condition {key!r}: expected VALUE or VALUE/VALUE/..., "
+                        f"got {short_repr(value)}")
     return tuple(_num(p, key, lo, hi) for p in parts)
 
 
@@ -82,16 +83,16 @@ def _at(value, key, n_before):
         names = ("speed", "direction") if n_before == 1 else ("height", "length", "direction")
         missing = [n for n in names if n not in value]
         if missing:
-            raise UserError(f"condition {short_repr(key)}: missing {', '.join(missing)}")
+            raise UserError(f"condition {key!r}: missing {', '.join(missing)}")
         return tuple(value[n] for n in names)
     text = str(value)
     if "@" not in text:
         form = "SPEED@DIR" if n_before == 1 else "HEIGHT/LENGTH@DIR"
-        raise UserError(f"condition {short_repr(key)}: expected {form}, got {short_repr(value)}")
+        raise UserError(f"condition {key!r}: expected {form}, got {short_repr(value)}")
     head, direction = text.split("@", 1)
     parts = head.split("/") if n_before > 1 else [head]
     if len(parts) != n_before:
-        raise UserError(f"condition {short_repr(key)}: expected HEIGHT/LENGTH@DIR, got {short_repr(value)}")
+        raise UserError(f"condition {key!r}: expected HEIGHT/LENGTH@DIR, got {short_repr(value)}")
     return (*parts, direction)
 
 
@@ -137,7 +138,7 @@ def parse_conditions(given):
             speed, direction = _at(value, key, 1)
             out[key] = (_speed(speed, key), _num(direction, key, -360, 360))
             if out[key][0] < 0:
-                raise UserError(f"condition {short_repr(key)}: speed must not be negative")
+                raise UserError(f"condition {key!r}: speed must not be negative")
         elif key == "waves":
             h, length, direction = _at(value, key, 2)
             out[key] = (_num(h, key, 0, 30), _num(length, key, 0, 2000, allow_zero=False),

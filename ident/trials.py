@@ -102,7 +102,7 @@ class TrialSet:
         if case is not None and case in self.cases and name in self.cases[case].changes:
             return self.cases[case].changes[name].value
         if name not in self.particulars:
-            raise UserError(f"{self.file}: ship {short_repr(self.ship)} has no particular {short_repr(name)}")
+            raise UserError(f"{self.file}: ship {self.ship!r} has no particular {short_repr(name)}")
         return self.particulars[name].value
 
     def trial(self, trial_id):
@@ -247,10 +247,12 @@ class _Validator:
             self.fail(None, None, f"must be a mapping at the top level, got {type(doc).__name__}")
         schema = self.require(doc, "schema", "top level")
         if schema != 1:
-            self.fail("top level", "schema", f"unsupported schema version {short_repr(schema)} (expected 1)")
+            self.fail("top level", "schema",
+                      f"unsupported schema version {short_repr(schema)} (expected 1)")
         name = self.text(self.require(doc, "name", "top level"), "top level", "name")
         if name != self.stem and self.stem != "<string>":
-            self.fail("top level", "name", f"{short_repr(name)} must equal the file name {short_repr(self.stem)}")
+            self.fail("top level", "name",
+                      f"{short_repr(name)} must equal the file name {self.stem!r}")
         ship = self.text(self.require(doc, "ship", "top level"), "top level", "ship")
         title = self.text(self.require(doc, "title", "top level"), "top level", "title")
         sources = self.mapping(self.require(doc, "sources", "top level"), "top level", "sources")
@@ -268,7 +270,8 @@ class _Validator:
         length_unit = doc.get("length_unit", "Lpp_m")
         if (not isinstance(length_unit, str) or length_unit not in particulars
                 or not isinstance(particulars[length_unit].value, float)):
-            self.fail("top level", "length_unit", f"{short_repr(length_unit)} is not a numeric particular")
+            self.fail("top level", "length_unit",
+                      f"{short_repr(length_unit)} is not a numeric particular")
         cases = self.cases(doc.get("cases"), particulars)
         readings = doc.get("readings") or []
         if not isinstance(readings, list) or not all(isinstance(r, str) for r in readings):
@@ -319,7 +322,8 @@ class _Validator:
         for item in raw.get("soft") or []:
             tid, _, qty = item.partition(":")
             if not tid or qty not in METRICS:
-                self.fail("fit", "soft", f"{short_repr(item)} is not TRIAL:QUANTITY with a registry quantity")
+                self.fail("fit", "soft",
+                          f"{short_repr(item)} is not TRIAL:QUANTITY with a registry quantity")
         for kind in raw.get("kinds") or []:
             if kind not in KINDS:
                 self.fail("fit", "kinds", f"unknown kind {short_repr(kind)} ({', '.join(KINDS)})")
@@ -473,7 +477,8 @@ class _Validator:
         if ts.cases:
             if isinstance(case, bool) or not isinstance(case, int) or case not in ts.cases:
                 self.fail(entry, "case",
-                          f"must be one of the set's cases {sorted(ts.cases)}, got {short_repr(case)}")
+                          f"must be one of the set's cases {sorted(ts.cases)}, "
+                          f"got {short_repr(case)}")
         elif case is not None:
             self.fail(entry, "case", "the set has no cases")
         title = self.text(raw.get("title"), entry, "title", required=False)
@@ -498,7 +503,8 @@ class _Validator:
             self.fail(entry, None, f"unknown keys {sorted(map(str, unknown))}")
         name = self.require(raw, "quantity", entry)
         if not isinstance(name, str) or name not in METRICS:
-            self.fail(entry, "quantity", f"unknown quantity {short_repr(name)} (not a registry name)")
+            self.fail(entry, "quantity",
+                      f"unknown quantity {short_repr(name)} (not a registry name)")
         if name not in spec.produces:
             self.fail(entry, "quantity", f"{name} is not produced by a {spec.kind} manoeuvre")
         metric = METRICS[name]
