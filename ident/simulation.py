@@ -30,6 +30,7 @@ import pandas as pd
 from . import phasedriver
 from .conditions import Conditions, conditions_to_json, parse_conditions
 from .errors import ManoeuvreError, UserError
+from .limits import check_conditions, check_metrics, check_rudder
 from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
 from .models.shallow_water import shallow_water_validity
 from .ships import load_ship
@@ -512,6 +513,7 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
     integ = Integrator.of(ship)
     p = ship.params.values
     e = _env_vector(ship, cond)
+    check_conditions(ship, cond)
 
     op = ship.operation
     values = op.controls(ship, cond)
@@ -528,7 +530,7 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
                 level = ship.steady_throttle(U0, values, p)
                 values.update(dict.fromkeys(op.throttle, level))
         elif op.throttle_given(values):
-            U0 = ship.steady_speed(values, p)
+            U0 = _steady_speed(ship, values, p, cond)
         else:
             U0 = ship.U_service
             level = ship.steady_throttle(U0, values, p)
@@ -550,6 +552,7 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
     planning = _Planning(ship, t_ref, cond, lambda: ship.steady_speed(values, p),
                          lambda: _turn_side(ship, integ, p, e, u_base, h, U0))
     protocol, notes = spec.plan(planning)
+    check_rudder(ship, spec, protocol.phases)
     notes = list(notes)
     if not steady:
         notes.append("approach not steady: the approach speed and the throttle were both given")
@@ -560,9 +563,25 @@ def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, con
     return RunSetup(ship, spec, cond, protocol, x0, u_base, p, e, h, U0, n, steady, notes)
 
 
+def _steady_speed(ship, values, p, cond):
+    """The steady speed at the throttle the conditions give; a UserError naming the
+    condition as written when that throttle makes no headway."""
+    try:
+        return ship.steady_speed(values, p)
+    except UserError:
+        given = [f"{k} = {cond.given[k]}" for k in ("rps", "rpm", "pitch", "lever")
+                 if k in cond.given]
+        key = next((k for k in ("rps", "rpm", "pitch", "lever") if k in cond.given), "rps")
+        raise UserError(f"condition {key!r}: ship {ship.name!r} makes no steady headway at "
+                        f"{', '.join(given) or 'that throttle'} (no thrust ahead from rest, "
+                        "or no steady speed); give a throttle ahead, or the speed with "
+                        "'u0'") from None
+
+
 def finish(setup, traj, events):
     """Metrics and the result object of a completed run."""
     metrics = setup.spec.metrics(traj, setup.ship.L, setup.U0)
+    check_metrics(setup.ship, setup.spec, metrics)
     notes = list(setup.notes) + setup.spec.result_notes(traj)
     return SimulationResult(setup.ship.name, setup.ship.case, setup.spec, setup.cond,
                             setup.steady, setup.ship.L, setup.U0, setup.n, metrics, traj,

@@ -38,7 +38,7 @@ LAYERS = [
     ("models", ["models"]),
     ("manoeuvres", ["manoeuvres"]),
     ("data", ["yamlload", "trials", "ships", "trialdata"]),
-    ("simulation", ["simulation", "phasedriver", "batch", "sensitivity", "plots", "synth"]),
+    ("simulation", ["limits", "simulation", "phasedriver", "batch", "sensitivity", "plots", "synth"]),
     ("identification", ["identification", "shooting", "predict", "compare", "studies"]),
     ("reporting", ["report", "report_data", "report_figures", "report_html",
                    "report_sections", "imo"]),
