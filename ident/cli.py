@@ -9,6 +9,7 @@ traceback here is a bug.
 import argparse
 import math
 import os
+import re
 import sys
 
 from . import __version__
@@ -17,6 +18,7 @@ from .conditions import KEYS, parse_conditions
 from .errors import ManoeuvreError, ShipidentError, SolveError, UserError, VerificationError
 from .identification.fitting import fit
 from .jsonio import dump, write_atomic
+from .limits import REFUSE_BEYOND_RUDDER_LIMIT
 from .predict import FittedModel, load_fit, predictor_for
 from .report import write_report
 from .ships import known_ships, load_ship
@@ -140,8 +142,45 @@ def overrides_from_args(args):
             raise UserError(f"--set {name}: {value!r} is not a number") from None
         if not math.isfinite(x):
             raise UserError(f"--set {name}: value must be finite")
-        out[name.strip()] = x
+        key = name.strip()
+        if key.replace("-", "_") in KEYS:
+            raise UserError(f"--set {key}: {key} is an operating condition, not a model "
+                            f"parameter; give it as --{key.replace('_', '-')}")
+        out[key] = x
     return out
+
+
+def _positive_count(text):
+    """A sample count: a whole number of at least 1."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise UserError(f"--samples: {text!r} is not a whole number") from None
+    if n < 1:
+        raise UserError(f"--samples: {n} must be at least 1 (omit --samples for the "
+                        "linearised std)")
+    return n
+
+
+_CONDITION_RE = re.compile(r"condition '(\w+)'")
+
+
+def _as_options(exc):
+    """The UserError `exc` with each `condition 'NAME'` named as the option the user wrote,
+    `--NAME` (the commands whose conditions come from the command line)."""
+    text = _CONDITION_RE.sub(lambda m: "--" + m.group(1).replace("_", "-"), str(exc))
+    return UserError(text)
+
+
+def _with_options(func):
+    """Run a command whose conditions come from options; their errors name the options."""
+    def run(args):
+        try:
+            return func(args)
+        except UserError as exc:
+            raise _as_options(exc) from None
+    run.__name__, run.__doc__ = func.__name__, func.__doc__
+    return run
 
 
 def cmd_ships(args):
@@ -228,6 +267,9 @@ def fit_options(args):
             weight = float(args.prior_weight)
         except ValueError:
             raise UserError(f"--prior-weight: {args.prior_weight!r} is not a number") from None
+        if not (math.isfinite(weight) and weight >= 0):
+            raise UserError(f"--prior-weight: {args.prior_weight!r} must be a finite number "
+                            "of at least 0")
     else:
         weight = 1.0
     return {"free": _names(args.free), "prior_weight": weight, "only": _names(args.only),
@@ -313,6 +355,8 @@ def cmd_study(args):
             step = float(args.step)
         except ValueError:
             raise UserError(f"--step: {args.step!r} is not a number") from None
+        if not (math.isfinite(step) and 0 < step < 100):
+            raise UserError(f"--step: {args.step!r} must be a percentage in (0, 100)")
         study = particulars_sensitivity(args.trialset, _names(args.vary), step, args.out,
                                         progress=progress, **options)
         failed = [f"{r['particular'] or 'nominal'} x{r['factor']:.3g}" for r in study["runs"]
@@ -354,8 +398,12 @@ def _pct(x):
 def cmd_synth(args):
     if not args.out.endswith((".yaml", ".yml")):
         raise UserError(f"--out {args.out!r}: the trial file must end in .yaml")
+    specs = split_specs(args.manoeuvres)
+    if not specs:
+        raise UserError(f"--manoeuvres {args.manoeuvres!r}: name at least one manoeuvre "
+                        "(SPEC,SPEC,...)")
     cond = conditions_from_args(args)
-    doc = synth_trialset(args.ship, split_specs(args.manoeuvres), conditions=cond.given or None,
+    doc = synth_trialset(args.ship, specs, conditions=cond.given or None,
                          overrides=overrides_from_args(args), case=args.case)
     path = write_synth(doc, args.out)
     print(f"wrote {path}: {len(doc['trials'])} trials")
@@ -486,21 +534,21 @@ def build_parser():
     add_condition_options(p)
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE.png")
-    p.set_defaults(func=cmd_simulate)
+    p.set_defaults(func=_with_options(cmd_simulate))
 
     p = sub.add_parser("predict", help="predict a manoeuvre with a fitted model (+- 1 sigma)")
     p.add_argument("fitdir", help="a fit directory (DIR/fit.json) or a fit.json file")
     p.add_argument("manoeuvre")
     add_condition_options(p)
-    p.add_argument("--samples", type=int, default=None, metavar="N",
+    p.add_argument("--samples", type=_positive_count, default=None, metavar="N",
                    help="std by sampling N parameter sets instead of linearising")
     p.add_argument("--json", action="store_true")
-    p.set_defaults(func=cmd_predict)
+    p.set_defaults(func=_with_options(cmd_predict))
 
     p = sub.add_parser("compare", help="every trial of a set beside the model's values")
     p.add_argument("trialset", help="trial set name or trial YAML file")
     p.add_argument("--fit", metavar="DIR", help="use the fitted model in DIR/fit.json (with std)")
-    p.add_argument("--samples", type=int, default=None, metavar="N",
+    p.add_argument("--samples", type=_positive_count, default=None, metavar="N",
                    help="with --fit: std by sampling N parameter sets instead of linearising")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_compare)
@@ -537,8 +585,42 @@ def build_parser():
     p.add_argument("--manoeuvres", required=True, metavar="SPEC,SPEC,...")
     add_condition_options(p)
     p.add_argument("--out", required=True, metavar="FILE.yaml")
-    p.set_defaults(func=cmd_synth)
+    p.set_defaults(func=_with_options(cmd_synth))
     return parser
+
+
+def _value_options(parser):
+    """Option strings (of every subcommand) that take one value."""
+    out = set()
+    stack = [parser]
+    while stack:
+        p = stack.pop()
+        for action in p._actions:  # argparse keeps no public list of them
+            if isinstance(action, argparse._SubParsersAction):
+                stack.extend(action.choices.values())
+            elif action.nargs is None and action.option_strings and not isinstance(
+                    action, (argparse._StoreConstAction, argparse._VersionAction)):
+                out.update(action.option_strings)
+    return out
+
+
+def _join_values(parser, argv):
+    """`--opt -1e308` as `--opt=-1e308`: argparse takes a value that starts with '-' and is
+    not a plain negative number (-1e308, -inf, -1/2, -0.2@90) for an option, and then says
+    "expected one argument" instead of checking the value."""
+    options = _value_options(parser)
+    out, i = [], 0
+    while i < len(argv):
+        tok = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if (tok in options and nxt.startswith("-") and not nxt.startswith("--")
+                and nxt not in ("-", "-h")):
+            out.append(f"{tok}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
 
 
 def main(argv=None):
@@ -549,11 +631,15 @@ def main(argv=None):
         if not argv:  # a bare `shipident` shows what it can do
             parser.print_help()
             return 0
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_join_values(parser, argv))
         if getattr(args, "func", None) is None:
             parser.error("name a command")
         args.argv = argv
-        return args.func(args) or 0
+        token = REFUSE_BEYOND_RUDDER_LIMIT.set(True)
+        try:
+            return args.func(args) or 0
+        finally:
+            REFUSE_BEYOND_RUDDER_LIMIT.reset(token)
     except ShipidentError as exc:
         print(f"shipident: error: {exc}", file=sys.stderr)
         return exc.exit_code

@@ -67,19 +67,19 @@ def check_conditions(ship, cond: Conditions) -> None:
     us = ship.U_service
     if cond.u0 is not None and cond.u0 > U_MAX_SERVICE * us:
         raise UserError(f"condition 'u0': {cond.u0:g} m/s is above {U_MAX_SERVICE:g} times "
-                        f"ship {ship.name!r}'s service speed ({us:.4g} m/s)")
+                        f"the service speed of ship {ship.name!r} ({us:.4g} m/s)")
     for key, factor in (("current", CURRENT_MAX_SERVICE), ("wind", WIND_MAX_SERVICE)):
         value = getattr(cond, key)
         if value is not None and value[0] > factor * us:
             raise UserError(f"condition {key!r}: {value[0]:g} m/s is above {factor:g} times "
-                            f"ship {ship.name!r}'s service speed ({us:.4g} m/s)")
+                            f"the service speed of ship {ship.name!r} ({us:.4g} m/s)")
     if cond.waves is not None and cond.waves[0] > WAVE_STEEPNESS_MAX * cond.waves[1]:
         raise UserError(f"condition 'waves': height {cond.waves[0]:g} m over length "
                         f"{cond.waves[1]:g} m is steeper than 1/7 (such a wave breaks)")
     draught = getattr(ship, "const", {}).get("d")
     if cond.depth is not None and draught is not None and not cond.depth > draught:
-        raise UserError(f"condition 'depth': {cond.depth:g} m is not above ship "
-                        f"{ship.name!r}'s draught ({draught:g} m): the ship is aground")
+        raise UserError(f"condition 'depth': {cond.depth:g} m is not above the draught "
+                        f"of ship {ship.name!r} ({draught:g} m): the ship is aground")
 
 
 def check_rudder(ship, spec, phases) -> None:
@@ -105,7 +105,7 @@ def check_rudder(ship, spec, phases) -> None:
         delta = phase.orders.get("delta_cmd")
         if delta is not None and abs(float(delta)) > limit * (1 + 1e-9):
             raise UserError(f"{spec}: a rudder angle of {float(delta) / DEG:g} deg is beyond "
-                            f"ship {ship.name!r}'s limit of {limit / DEG:g} deg")
+                            f"the limit of ship {ship.name!r} ({limit / DEG:g} deg)")
 
 
 def check_metrics(ship, spec, metrics: dict) -> None:

@@ -574,8 +574,8 @@ def _steady_speed(ship, values, p, cond):
         key = next((k for k in ("rps", "rpm", "pitch", "lever") if k in cond.given), "rps")
         raise UserError(f"condition {key!r}: ship {ship.name!r} makes no steady headway at "
                         f"{', '.join(given) or 'that throttle'} (no thrust ahead from rest, "
-                        "or no steady speed); give a throttle ahead, or the speed with "
-                        "'u0'") from None
+                        "or no steady speed); give a throttle ahead, or the speed as "
+                        "condition 'u0'") from None
 
 
 def finish(setup, traj, events):

@@ -93,7 +93,9 @@ class ShaftOperation(Operation):
         if vals is None:
             return {}
         if len(set(vals)) != 1:
-            raise UserError(f"ship {ship.name!r} has one shaft; got per-shaft values {list(vals)}")
+            key = "rps" if cond.rps is not None else "rpm"
+            raise UserError(f"condition {key!r}: ship {ship.name!r} has one shaft, got "
+                            f"{len(vals)} values ({str(cond.given.get(key, list(vals)))[:60]})")
         return {"n_cmd": vals[0]}
 
     def full_ahead(self, ship):
