@@ -19,6 +19,7 @@ import numpy as np
 
 from .conditions import KEYS as CONDITION_KEYS
 from .errors import ShipidentError, UserError
+from .fitrecord import check_fit_record
 from .identification.finite import partial
 from .identification.verification import sign_changes
 from .ships import load_ship
@@ -41,6 +42,7 @@ def load_fit(fit_dir, require_success=True):
         raise UserError(f"{path}: records a failed fit ({rec['error']}); it has no values")
     if not isinstance(rec, dict) or "parameters" not in rec or "free" not in rec:
         raise UserError(f"{path}: not a fit.json (no parameters/free)")
+    check_fit_record(rec, path, need_ship=require_success)
     if require_success and not rec.get("solver", {}).get("success"):
         raise UserError(f"{path}: the fit did not succeed (solver.success is false); "
                         "predictions from it would not be trustworthy")
