@@ -7,13 +7,22 @@ write reports and run the notebooks; a module is marked by its `pytestmark`, and
 is an integration test.
 """
 
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from shipident.cli import main
 from shipident.ships import load_ship
 from shipident.synth import synth_trialset, write_synth
+
+# Hypothesis profiles: "default" keeps the suite's property tests quick (the fuzz module,
+# tests/test_fuzz_cli.py, takes shares of its max_examples and runs in about a minute here);
+# "slow" is the full run. Select with HYPOTHESIS_PROFILE=slow or --hypothesis-profile=slow.
+settings.register_profile("default", max_examples=100, deadline=None)
+settings.register_profile("slow", max_examples=1000, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 
 def pytest_collection_modifyitems(config, items):

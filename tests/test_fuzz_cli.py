@@ -1,0 +1,263 @@
+"""Fuzzing the command line (issue 17): whatever the arguments or the trial file, `main` ends
+with one of the contract's exit codes (0, 1, 2, 3), never a traceback, and no exception but
+SystemExit (argparse's --help and --version) escapes it.
+
+Argument lists mix valid ship names, specs and option names with numbers of every kind (NaN,
+inf, huge, negative, unicode, slash and @ lists) and paths in a temporary folder; trial files
+are the shipped ones and a synthetic one, mutated at a random place; fit.json records are made
+up. Fits are kept out of the expensive paths: `fit` and `study` get arguments that fail
+validation early. Select the profile with HYPOTHESIS_PROFILE=slow or
+`--hypothesis-profile=slow` (tests/conftest.py): the default one runs in about a minute here.
+"""
+
+import contextlib
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from shipident.cli import main
+from shipident.trials import list_trialsets, load_trialset
+
+pytestmark = pytest.mark.integration
+
+#: the loaded profile's example count; each test below takes its share of it
+BASE = settings.default.max_examples
+EXIT_CODES = {0, 1, 2, 3}
+SHIPS = ["kvlcc2_l7", "kvlcc2", "catamaran", "herso1", "roro1", "roro2"]
+#: ships cheap enough to simulate many times (the others appear with arguments that fail first)
+CHEAP_SHIP = "kvlcc2_l7"
+SPECS = ["turn:35", "turn:-35", "turn:90", "turn:0", "zigzag:10/10", "zigzag:20/20,n=5",
+         "zigzag:20/20,first=port", "crashstop", "stop:idle", "straightrun:100", "accel",
+         "williamson", "spiral", "turn:", "zigzag:", "zigzag:1e308/1e308", "turn:nan",
+         "turn:1e400", "stop:", "stop:idle,reverse@1600", "ζ:1", ""]
+CONDITION_OPTIONS = ["--u0", "--rps", "--rpm", "--pitch", "--lever", "--csp",
+                     "--rudder-rate", "--case", "--depth", "--current", "--wind", "--waves"]
+FAST = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                  HealthCheck.function_scoped_fixture])
+
+_numbers = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.integers(min_value=-10**6, max_value=10**6).map(str),
+    st.sampled_from(["nan", "-nan", "inf", "-inf", "1e308", "-1e308", "1e-300", "0", "-0",
+                     "1" * 5000, "9" * 400, "-1", "1.179", "0.2", "35", "١٢", "½", "1_000",
+                     "0x10", "", " ", "--", "-"]),
+)
+_values = st.one_of(
+    _numbers,
+    st.tuples(_numbers, _numbers).map("/".join),
+    st.tuples(_numbers, _numbers).map("@".join),
+    st.tuples(_numbers, _numbers, _numbers).map(lambda t: f"{t[0]}/{t[1]}@{t[2]}"),
+    st.sampled_from(["on", "off", "1.5 kn", "22 kn", "3 m/s", "0.2@90", "100@90", "1/15@90",
+                     "1940/600", "1/2/3/4/5/6/7/8/9"]),
+    st.text(max_size=12),
+)
+
+
+def run_main(argv, cwd):
+    """main(argv) in `cwd` with captured streams: (exit code, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    old = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main(list(argv))
+            except SystemExit as exc:  # --help, --version
+                code = 0 if exc.code in (None, 0) else exc.code
+    finally:
+        os.chdir(old)
+    return code, out.getvalue(), err.getvalue()
+
+
+def check(argv, cwd):
+    """The contract: an exit code of the table, no traceback, one error line on failure."""
+    code, _, err = run_main(argv, cwd)
+    assert "Traceback" not in err, (argv, err)
+    assert code in EXIT_CODES, (argv, code, err)
+    if code:
+        lines = [ln for ln in err.splitlines() if ln.startswith("shipident: error:")]
+        assert lines, (argv, err)
+    return code
+
+
+@pytest.fixture(scope="module")
+def workdir():
+    with tempfile.TemporaryDirectory(prefix="shipident-fuzz-") as tmp:
+        yield Path(tmp)
+
+
+def _options(names, values):
+    return st.lists(st.tuples(st.sampled_from(names), values), max_size=4).map(
+        lambda pairs: [x for pair in pairs for x in pair])
+
+
+@settings(max_examples=max(10, BASE // 2), **FAST)
+@given(ship=st.sampled_from(SHIPS + ["nope", "", "ΚΒ"]), spec=st.sampled_from(SPECS),
+       opts=_options(CONDITION_OPTIONS + ["--set", "--json"], _values),
+       cheap=st.booleans())
+def test_simulate_never_tracebacks(workdir, ship, spec, opts, cheap):
+    argv = ["simulate", CHEAP_SHIP if cheap else ship, spec, *opts]
+    check(argv, workdir)
+
+
+@settings(max_examples=max(10, BASE // 4), **FAST)
+@given(opts=_options(CONDITION_OPTIONS + ["--set"], _values),
+       specs=st.lists(st.sampled_from(SPECS[:6] + ["", ",", "turn:90", "x=1"]), max_size=3),
+       out=st.sampled_from(["twin.yaml", "twin.txt", ""]))
+def test_synth_never_tracebacks(workdir, opts, specs, out):
+    argv = ["synth", CHEAP_SHIP, "--manoeuvres", ",".join(specs), "--out", out, *opts]
+    check(argv, workdir)
+
+
+@pytest.mark.xfail(reason="output paths are the output-writing work's (issue 17, output part): "
+                          "synth into a missing folder raises FileNotFoundError today",
+                   strict=False)
+def test_synth_into_a_missing_folder_is_a_user_error(workdir):
+    assert check(["synth", CHEAP_SHIP, "--manoeuvres", "turn:35", "--out",
+                  "no/such/dir/twin.yaml"], workdir) == 1
+
+
+@settings(max_examples=max(10, BASE // 2), **FAST)
+@given(cmd=st.sampled_from(["fit", "study loo", "study particulars"]),
+       trialset=st.sampled_from(["nope", "no/such.yaml", "", "ζ.yaml"]),
+       opts=_options(["--free", "--prior-weight", "--only", "--exclude", "--case", "--kinds",
+                      "--vary", "--step", "--out", "--json", "--bogus"], _values))
+def test_fit_and_study_fail_early_without_traceback(workdir, cmd, trialset, opts):
+    """Only arguments that fail before any fit (an unknown trial set), so no solver runs."""
+    argv = [*cmd.split(), trialset, *opts]
+    assert check(argv, workdir) == 1
+
+
+@settings(max_examples=max(10, BASE // 2), **FAST)
+@given(argv=st.lists(st.one_of(
+    st.sampled_from(["trials", "list", "show", "ships", "params", "report", "predict",
+                     "compare", "--json", "--help", "--version", "--case", "--samples",
+                     "--fit", "-h", "kvlcc2_l7", "herso1", "turn:35", "--", "-"]),
+    _values), max_size=5))
+def test_any_argument_list_exits_with_a_contract_code(workdir, argv):
+    # keep the expensive commands on their argument-checking paths: compare without --fit
+    # simulates every trial of a set, predict and report need a fit directory
+    if argv and argv[0] == "compare" and "--samples" not in argv:
+        argv = [*argv, "--samples", "0"]
+    check(argv, workdir)
+
+
+# -- mutated trial files ------------------------------------------------------------------------
+_leaves = st.one_of(
+    st.none(), st.booleans(), st.integers(min_value=-10**30, max_value=10**30),
+    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=10),
+    st.sampled_from(["1e-300", "22 kn", "turn:90", "zigzag:20/20", "u0:T1", "N_r",
+                     "T1:advance_m", 10**400, 1e-300, -1e308]),
+    st.lists(st.integers(), max_size=3), st.dictionaries(st.text(max_size=4), st.integers(),
+                                                         max_size=2))
+
+
+def _synthetic():
+    with open(load_trialset("kvlcc2_l7").file, encoding="utf-8") as fh:
+        doc = yaml.safe_load(fh)
+    doc["trials"][0]["measured"] = [
+        {"quantity": "overshoot_deg", "index": 1, "value": 10.0, "unit": "deg",
+         "kind": "simulation", "source": "S1", "sigma": 1.0}]
+    doc["fit"] = {"free": ["N_r"], "priors": {"N_r": {"rel": 0.5}}, "sigma": {"advance_m": 1.0},
+                  "soft": [f"{doc['trials'][0]['id']}:overshoot_deg"]}
+    return doc
+
+
+def _docs():
+    docs = {}
+    for name in list_trialsets():
+        with open(load_trialset(name).file, encoding="utf-8") as fh:
+            docs[name] = yaml.safe_load(fh)
+    docs["kvlcc2_l7_synthetic"] = _synthetic()
+    return docs
+
+
+DOCS = _docs()
+
+
+def _paths(doc, prefix=()):
+    yield prefix
+    if isinstance(doc, dict):
+        for k, v in doc.items():
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(doc, list):
+        for i, v in enumerate(doc):
+            yield from _paths(v, prefix + (i,))
+
+
+PATHS = {name: [p for p in _paths(doc) if p] for name, doc in DOCS.items()}
+
+
+def _mutate(doc, path, value, mode):
+    import copy  # noqa: PLC0415 (only the mutation needs it)
+
+    doc = copy.deepcopy(doc)
+    parent = doc
+    for k in path[:-1]:
+        parent = parent[k]
+    key = path[-1]
+    if mode == "delete":
+        del parent[key]
+    elif mode == "duplicate" and isinstance(parent, list):
+        parent.append(copy.deepcopy(parent[key]))
+    else:
+        parent[key] = value
+    return doc
+
+
+@settings(max_examples=max(20, BASE), **FAST)
+@given(data=st.data(), name=st.sampled_from(sorted(DOCS)), value=_leaves,
+       mode=st.sampled_from(["replace", "delete", "duplicate"]))
+def test_mutated_trial_files_never_traceback(workdir, data, name, value, mode):
+    path = data.draw(st.sampled_from(PATHS[name]))
+    doc = _mutate(DOCS[name], path, value, mode)
+    stem = name if name in list_trialsets() else "kvlcc2_l7"
+    folder = Path(tempfile.mkdtemp(dir=workdir))
+    file = folder / f"{stem}.yaml"
+    try:
+        file.write_text(yaml.safe_dump(doc, sort_keys=False, allow_unicode=True))
+    except (ValueError, OverflowError):  # a value yaml cannot write; the loader never sees it
+        return
+    check(["trials", "show", str(file), "--json"], workdir)
+
+
+@settings(max_examples=max(10, BASE // 4), **FAST)
+@given(text=st.one_of(
+    st.text(max_size=200),
+    st.sampled_from(["a: &a [*a]", "[" * 5000, "{" * 100 + "}" * 100, "a: 1\na: 2",
+                     "schema: " + "1" * 5000, "!!python/object:os.system x", "\t\x00",
+                     "a: !!binary xyz", "? [1]\n: 2", "- &x 1\n- *y"])))
+def test_raw_yaml_text_never_tracebacks(workdir, text):
+    folder = Path(tempfile.mkdtemp(dir=workdir))
+    file = folder / "raw.yaml"
+    file.write_text(text, encoding="utf-8", errors="surrogatepass")
+    assert check(["trials", "show", str(file)], workdir) == 1
+
+
+# -- made-up fit records ----------------------------------------------------------------------
+_json = st.recursive(
+    st.one_of(st.none(), st.booleans(), st.integers(), st.floats(allow_nan=False),
+              st.text(max_size=6), st.sampled_from(["kvlcc2_l7", "N_r", "nope"])),
+    lambda inner: st.one_of(st.lists(inner, max_size=3),
+                            st.dictionaries(st.sampled_from(
+                                ["ship", "free", "parameters", "value", "std", "prior",
+                                 "mean", "solver", "success", "covariance", "matrix",
+                                 "residuals", "trial", "quantity", "z", "case", "N_r"]),
+                                inner, max_size=4)),
+    max_leaves=12)
+
+
+@settings(max_examples=max(10, BASE // 4), **FAST)
+@given(rec=_json, cmd=st.sampled_from(["predict", "report"]))
+def test_made_up_fit_json_never_tracebacks(workdir, rec, cmd):
+    folder = Path(tempfile.mkdtemp(dir=workdir))
+    (folder / "fit.json").write_text(json.dumps(rec))
+    argv = ["predict", str(folder), "turn:35"] if cmd == "predict" else ["report", str(folder)]
+    check(argv, workdir)
