@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from .errors import UserError
+from .errors import UserError, short_repr
 from .models.ship import Ship
 from .models.shipdata import ShipData
 from .models.ships import build, known_ships
@@ -66,10 +66,21 @@ def ship_data(source: str | TrialSet, case: int | None = None,
                     cases={n: c.title for n, c in ts.cases.items()})
 
 
+def _build(data: ShipData, **options) -> Ship:
+    """The builder's ship; a particular the builder cannot use (a string where it needs a
+    number, a value that makes no hull) is a UserError naming the file, not a traceback."""
+    try:
+        return build(data, **options)
+    except (TypeError, ValueError, KeyError, ZeroDivisionError, OverflowError) as exc:
+        raise UserError(f"{data.where}: ship {data.name!r} cannot be built from these "
+                        f"particulars ({exc.__class__.__name__}: {short_repr(str(exc))})"
+                        ) from None
+
+
 def build_ship_from(ts: TrialSet, case: int | None = None, **options) -> Ship:
     """A freshly built ship from a loaded trial set whose `ship:` names a built-in ship, with
     that file's particulars (a variant file of a sensitivity study, say)."""
-    return build(ship_data(ts, case), **options)
+    return _build(ship_data(ts, case), **options)
 
 
 def build_ship(name: str, case: int | None = None, changes: Mapping[str, float] | None = None,
@@ -77,7 +88,7 @@ def build_ship(name: str, case: int | None = None, changes: Mapping[str, float] 
     """A freshly built ship, never from the cache: for variants (changed particulars,
     builder `options` such as KVLCC2's ``smoothing=``) that must not be shared with the
     nominal ship. Arguments as `ship_data`; `options` go to the builder."""
-    return build(ship_data(name, case, changes), **options)
+    return _build(ship_data(name, case, changes), **options)
 
 
 def load_ship(name: str, case: int | None = None) -> Ship:

@@ -183,23 +183,28 @@ def parse_trialset(text, path="<string>"):
 
 
 _PARAMETER_NAMES = {}  # ship name -> its parameter names over all its cases
+_BUILDING = set()  # ships whose names are being collected (their own file is loaded then)
 
 
 def _parameter_names(ts):
-    """The parameter names of the built-in ship `ts.ship` (over all the set's cases), or None
-    when it is not a built-in ship or cannot be built from this file (the fit says why)."""
+    """The parameter names of the built-in ship `ts.ship` (over all its cases), or None when
+    it is not a built-in ship. The names are the built-in ship's, built from its shipped file:
+    they do not depend on the particulars, and a user's file may hold particulars no ship can
+    be built from (the fit says so)."""
     # shipident.ships imports this module (it builds ships from trial sets): imported here
-    from .ships import build_ship_from, known_ships
+    from .ships import known_ships, load_ship
 
-    if ts.ship not in known_ships():
+    if ts.ship not in known_ships() or ts.ship in _BUILDING:
         return None
     if ts.ship not in _PARAMETER_NAMES:
-        names = set()
+        _BUILDING.add(ts.ship)
         try:
-            for case in sorted(ts.cases) or [None]:
-                names |= set(build_ship_from(ts, case).params.names)
-        except UserError:
-            return None
+            shipped = load_trialset(ts.ship)
+            names = set()
+            for case in sorted(shipped.cases) or [None]:
+                names |= set(load_ship(ts.ship, case).params.names)
+        finally:
+            _BUILDING.discard(ts.ship)
         _PARAMETER_NAMES[ts.ship] = names
     return _PARAMETER_NAMES[ts.ship]
 

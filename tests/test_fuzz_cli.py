@@ -60,6 +60,20 @@ _values = st.one_of(
 )
 
 
+#: plausible values per option: half the fuzzed options take one, so many runs simulate
+PLAUSIBLE = {
+    "--u0": ["1.179", "0.5", "2.2", "3 kn", "0"], "--rps": ["10", "17.95", "-5", "0", "30"],
+    "--rpm": ["600", "1940/600", "1940"], "--pitch": ["80"], "--lever": ["50"],
+    "--csp": ["on", "off"], "--rudder-rate": ["15.68", "2.3", "90", "0.001"],
+    "--case": ["1", "2"], "--depth": ["0.3", "0.46", "1", "30"],
+    "--current": ["0.2@90", "0.5@0", "1.1@180", "1.3@45"], "--wind": ["5@45", "15@90"],
+    "--waves": ["0.1/2@0", "1/5@90"],
+    "--set": ["N_r=-0.05", "Y_v=1e9", "N_r=-1e308", "x=1", "t_P=0.99", "f_alpha=0"],
+}
+#: exit codes seen, per test (printed at the end of the module with -s)
+COUNTS = {}
+
+
 def run_main(argv, cwd):
     """main(argv) in `cwd` with captured streams: (exit code, stdout, stderr)."""
     out, err = io.StringIO(), io.StringIO()
@@ -79,6 +93,9 @@ def run_main(argv, cwd):
 def check(argv, cwd):
     """The contract: an exit code of the table, no traceback, one error line on failure."""
     code, _, err = run_main(argv, cwd)
+    test = os.environ.get("PYTEST_CURRENT_TEST", "?").split("::")[-1].split(" ")[0]
+    COUNTS.setdefault(test, {}).setdefault(code, 0)
+    COUNTS[test][code] += 1
     assert "Traceback" not in err, (argv, err)
     assert code in EXIT_CODES, (argv, code, err)
     if code:
@@ -91,10 +108,18 @@ def check(argv, cwd):
 def workdir():
     with tempfile.TemporaryDirectory(prefix="shipident-fuzz-") as tmp:
         yield Path(tmp)
+    print("\nfuzz cases by exit code:", json.dumps(COUNTS, sort_keys=True))
+
+
+def _option(names, values):
+    def value(name):
+        pool = [st.sampled_from(PLAUSIBLE[name])] if name in PLAUSIBLE else []
+        return st.one_of(*pool, values) if pool else values
+    return st.sampled_from(names).flatmap(lambda n: value(n).map(lambda v: [n, v]))
 
 
 def _options(names, values):
-    return st.lists(st.tuples(st.sampled_from(names), values), max_size=4).map(
+    return st.lists(_option(names, values), max_size=4).map(
         lambda pairs: [x for pair in pairs for x in pair])
 
 
@@ -226,6 +251,21 @@ def test_mutated_trial_files_never_traceback(workdir, data, name, value, mode):
     except (ValueError, OverflowError):  # a value yaml cannot write; the loader never sees it
         return
     check(["trials", "show", str(file), "--json"], workdir)
+
+
+@settings(max_examples=max(5, BASE // 10), **FAST)
+@given(data=st.data(), value=_leaves, mode=st.sampled_from(["replace", "delete", "duplicate"]))
+def test_compare_of_a_mutated_file_never_tracebacks(workdir, data, value, mode):
+    """compare simulates every trial of the (four-trial) synthetic KVLCC2 L7 file."""
+    name = "kvlcc2_l7_synthetic"
+    doc = _mutate(DOCS[name], data.draw(st.sampled_from(PATHS[name])), value, mode)
+    folder = Path(tempfile.mkdtemp(dir=workdir))
+    file = folder / "kvlcc2_l7.yaml"
+    try:
+        file.write_text(yaml.safe_dump(doc, sort_keys=False, allow_unicode=True))
+    except (ValueError, OverflowError):
+        return
+    check(["compare", str(file), "--json"], workdir)
 
 
 @settings(max_examples=max(10, BASE // 4), **FAST)
