@@ -67,7 +67,12 @@ class LimitedLoader(_Checks, _BASE):
     """`yaml.CSafeLoader` (or `SafeLoader`) with the limits of this module."""
 
 
-LimitedLoader.add_constructor("tag:yaml.org,2002:int", LimitedLoader.construct_yaml_int)
+class PyLimitedLoader(_Checks, yaml.SafeLoader):
+    """The pure-Python `yaml.SafeLoader` with the same limits (where libyaml is missing)."""
+
+
+for _loader in (LimitedLoader, PyLimitedLoader):
+    _loader.add_constructor("tag:yaml.org,2002:int", _loader.construct_yaml_int)
 
 
 def _check_graph(root):
@@ -114,13 +119,15 @@ def _children(node):
     return []
 
 
-def load_yaml(text: str) -> object:
+def load_yaml(text: str, loader: type = LimitedLoader) -> object:
     """The single document in `text`, with the limits of this module.
 
     Parameters
     ----------
     text : str
         The document.
+    loader : type
+        `LimitedLoader` (C when available) or `PyLimitedLoader`.
 
     Returns
     -------
@@ -136,6 +143,6 @@ def load_yaml(text: str) -> object:
     if len(text) > MAX_CHARS:
         raise YamlLimitError(f"is larger than {MAX_CHARS} characters")
     try:
-        return yaml.load(text, Loader=LimitedLoader)  # noqa: S506 (a SafeLoader subclass)
+        return yaml.load(text, Loader=loader)  # noqa: S506 (a SafeLoader subclass)
     except RecursionError:
         raise YamlLimitError(f"nests deeper than {MAX_DEPTH} levels") from None

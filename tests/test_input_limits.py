@@ -12,7 +12,7 @@ from shipident.errors import ManoeuvreError, TrialDataError, UserError
 from shipident.fitrecord import check_fit_record
 from shipident.limits import check_metrics
 from shipident.trials import load_trialset, parse_trialset
-from shipident.yamlload import MAX_DEPTH, load_yaml
+from shipident.yamlload import MAX_DEPTH, LimitedLoader, PyLimitedLoader, YamlLimitError, load_yaml
 
 KVLCC2_L7 = "kvlcc2_l7"
 
@@ -53,6 +53,17 @@ def test_alias_bomb_is_refused_quickly_naming_the_limit():
 def test_duplicate_key_is_refused_with_its_line():
     with pytest.raises(TrialDataError, match=r"at line 2: duplicate key 'schema'"):
         parse_trialset("schema: 1\nschema: 2\n", "dup.yaml")
+
+
+@pytest.mark.parametrize("loader", [LimitedLoader, PyLimitedLoader])
+def test_c_and_python_loaders_get_the_same_limits(loader):
+    bomb = "a0: &a0 [1, 2]\n" + "".join(
+        f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 9)}]\n" for i in range(1, 10))
+    for text, error in ((bomb, YamlLimitError), ("[" * 3000 + "]" * 3000, yaml.YAMLError),
+                        ("a: 1\na: 2\n", yaml.YAMLError), ("x: " + "7" * 500, yaml.YAMLError)):
+        with pytest.raises(error):
+            load_yaml(text, loader)
+    assert load_yaml("a: [1, {b: 2}]", loader) == {"a": [1, {"b": 2}]}
 
 
 def test_merge_keys_still_work():
