@@ -19,6 +19,17 @@ _OPTIONAL = {"trialset": (str,), "trialset_file": (str,), "command": (str,),
              "targets": (dict, type(None)), "sources": (dict, type(None)),
              "versions": (dict,), "start": (dict,), "chi2": (int, float, type(None)),
              "dof_effective": (int, float, type(None)), "prior_weight": (int, float)}
+_NUM = (int, float)
+#: fields of the sections that the report formats, and their types
+_SECTION_FIELDS = {
+    "solver": {"status": (str,), "method": (str,), "algorithm": (str, type(None)),
+               "iterations": (int,), "wall_s": _NUM, "objective": _NUM + (type(None),),
+               "polish": (dict, type(None)), "success": (bool,), "ipopt_success": (bool,),
+               "converged": (bool,)},
+    "verification": {"ok": (bool,), "max_rel_diff": _NUM, "tolerance": _NUM + (type(None),)},
+    "identifiability": {"unidentifiable": (list,), "threshold": _NUM, "units": (str,),
+                        "singular_values": (list,)},
+}
 _RESIDUAL_NUMBERS = ("measured", "fitted", "sigma", "z")
 
 
@@ -61,7 +72,8 @@ def check_fit_record(rec: object, path: str, need_ship: bool = True) -> Mapping:
             bad(key, f"has the wrong type ({type(rec[key]).__name__})")
     if not all(_is_number(v, allow_none=False) for v in rec.get("overrides", {}).values()):
         bad("overrides", "must map parameter names to numbers")
-    if need_ship or "ship" in rec:
+    succeeded = isinstance(rec.get("solver"), dict) and rec["solver"].get("success") is True
+    if need_ship or succeeded or "ship" in rec:
         if not isinstance(rec.get("ship"), str):
             bad("ship", "must name the fitted ship")
     free = rec.get("free")
@@ -78,9 +90,10 @@ def check_fit_record(rec: object, path: str, need_ship: bool = True) -> Mapping:
                 f"must be a number, got {short_repr(par.get('value'))}")
         if not _is_number(par.get("std")):
             bad(f"parameters.{name}.std", "must be a number or null")
-        prior = par.get("prior", {})
-        if not isinstance(prior, dict) or not all(_is_number(prior.get(k))
-                                                  for k in ("mean", "std")):
+        prior = par.get("prior", {} if name not in free else None)
+        if not isinstance(prior, dict) or not all(
+                _is_number(prior.get(k)) and (k in prior or name not in free)
+                for k in ("mean", "std")):
             bad(f"parameters.{name}.prior", "must be {mean: number, std: number}")
         bounds = par.get("bounds", [None, None])
         if bounds is not None and (not isinstance(bounds, list) or len(bounds) != 2
@@ -89,6 +102,8 @@ def check_fit_record(rec: object, path: str, need_ship: bool = True) -> Mapping:
     missing = [n for n in free if n not in params]
     if missing:
         bad("parameters", f"has no entry for the free {short_repr(missing)}")
+    if free and "covariance" not in rec:
+        bad("covariance", "is required (the free parameters' covariance)")
     for key in ("covariance", "correlation"):
         if key not in rec:
             continue
@@ -105,6 +120,15 @@ def check_fit_record(rec: object, path: str, need_ship: bool = True) -> Mapping:
         if not all(_is_number(r.get(k)) for k in _RESIDUAL_NUMBERS) or not (
                 r.get("index") is None or isinstance(r.get("index"), int)):
             bad(f"residuals[{i}]", "has a value that is not a number")
+    for section, fields in _SECTION_FIELDS.items():
+        for key, types in fields.items():
+            value = rec.get(section, {}).get(key)
+            if key in rec.get(section, {}) and (
+                    not isinstance(value, types) or isinstance(value, bool) and bool not in types):
+                bad(f"{section}.{key}", f"has the wrong type ({type(value).__name__})")
+    und = rec.get("identifiability", {}).get("unidentifiable", [])
+    if not all(isinstance(n, str) for n in und):
+        bad("identifiability.unidentifiable", "must be a list of parameter names")
     speed = rec.get("verification", {}).get("speed_dependence", {})
     if not isinstance(speed, dict) or not all(isinstance(d, dict) for d in speed.values()):
         bad("verification.speed_dependence", "must be an object of objects")

@@ -90,9 +90,9 @@ def run_main(argv, cwd):
     return code, out.getvalue(), err.getvalue()
 
 
-def check(argv, cwd):
+def check(argv, cwd, want_out=False):
     """The contract: an exit code of the table, no traceback, one error line on failure."""
-    code, _, err = run_main(argv, cwd)
+    code, out, err = run_main(argv, cwd)
     test = os.environ.get("PYTEST_CURRENT_TEST", "?").split("::")[-1].split(" ")[0]
     COUNTS.setdefault(test, {}).setdefault(code, 0)
     COUNTS[test][code] += 1
@@ -101,7 +101,7 @@ def check(argv, cwd):
     if code:
         lines = [ln for ln in err.splitlines() if ln.startswith("shipident: error:")]
         assert lines, (argv, err)
-    return code
+    return (code, out) if want_out else code
 
 
 @pytest.fixture(scope="module")
@@ -128,8 +128,15 @@ def _options(names, values):
        opts=_options(CONDITION_OPTIONS + ["--set", "--json"], _values),
        cheap=st.booleans())
 def test_simulate_never_tracebacks(workdir, ship, spec, opts, cheap):
-    argv = ["simulate", CHEAP_SHIP if cheap else ship, spec, *opts]
-    check(argv, workdir)
+    argv = ["simulate", CHEAP_SHIP if cheap else ship, spec, *opts, "--json"]
+    code, out = check(argv, workdir, want_out=True)
+    if code == 0:  # no silent wrong result: the metrics are physical, the rudder within limits
+        rec = json.loads(out)
+        assert spec not in ("turn:90", "zigzag:1e308/1e308"), (argv, rec)
+        for name, value in rec["metrics"].items():
+            for v in value if isinstance(value, list) else [value]:
+                assert isinstance(v, (int, float)) and abs(v) < 1e9, (argv, name, v)
+        assert -5.0 <= rec["metrics"].get("speed_loss_pct", 0.0) <= 100.0, (argv, rec)
 
 
 @settings(max_examples=max(10, BASE // 4), **FAST)
@@ -294,10 +301,33 @@ _json = st.recursive(
     max_leaves=12)
 
 
+#: a small fit record of the right shape (one free parameter of the KVLCC2 L7)
+FIT = {"trialset": "kvlcc2_l7", "ship": "kvlcc2_l7", "case": None, "free": ["N_r"],
+       "overrides": {}, "parameters": {"N_r": {
+           "value": -0.05, "std": 0.005, "unit": "-", "prior": {"mean": -0.049, "std": 0.015},
+           "bounds": [None, None], "at_bound": False}},
+       "covariance": {"names": ["N_r"], "matrix": [[2.5e-5]]},
+       "correlation": {"names": ["N_r"], "matrix": [[1.0]]}, "residuals": [],
+       "solver": {"success": True, "status": "ok", "iterations": 3, "wall_s": 0.1},
+       "identifiability": {"unidentifiable": [], "threshold": 0.01, "units": "std"},
+       "verification": {"ok": True, "max_rel_diff": 0.0}, "chi2": 0.0, "dof_effective": 1.0,
+       "prior_weight": 1.0, "notes": []}
+
+
 @settings(max_examples=max(10, BASE // 4), **FAST)
-@given(rec=_json, cmd=st.sampled_from(["predict", "report"]))
+@given(rec=st.one_of(_json, st.builds(lambda *a: a, st.data(), _leaves,
+                                      st.sampled_from(["replace", "delete"]))),
+       cmd=st.sampled_from(["predict", "report"]))
 def test_made_up_fit_json_never_tracebacks(workdir, rec, cmd):
+    """Random JSON, and the small fit record mutated at one place."""
+    if isinstance(rec, tuple):
+        data, value, mode = rec
+        rec = _mutate(FIT, data.draw(st.sampled_from([p for p in _paths(FIT) if p])), value,
+                      mode)
     folder = Path(tempfile.mkdtemp(dir=workdir))
-    (folder / "fit.json").write_text(json.dumps(rec))
+    try:
+        (folder / "fit.json").write_text(json.dumps(rec))
+    except (ValueError, TypeError):  # a value JSON cannot hold
+        return
     argv = ["predict", str(folder), "turn:35"] if cmd == "predict" else ["report", str(folder)]
     check(argv, workdir)
