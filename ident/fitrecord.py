@@ -26,7 +26,7 @@ _SECTION_FIELDS = {
                "iterations": (int,), "wall_s": _NUM, "objective": _NUM + (type(None),),
                "polish": (dict, type(None)), "success": (bool,), "ipopt_success": (bool,),
                "converged": (bool,)},
-    "verification": {"ok": (bool,), "max_rel_diff": _NUM, "tolerance": _NUM + (type(None),)},
+    "verification": {"ok": (bool,), "max_rel_diff": _NUM},
     "identifiability": {"unidentifiable": (list,), "threshold": _NUM, "units": (str,),
                         "singular_values": (list,)},
 }

@@ -39,13 +39,15 @@ def load_fit(fit_dir, require_success=True):
     except (OSError, ValueError) as exc:
         raise UserError(f"{path}: cannot read a fit ({exc.__class__.__name__})") from None
     if isinstance(rec, dict) and "parameters" not in rec and "error" in rec:
-        raise UserError(f"{path}: records a failed fit ({rec['error']}); it has no values")
+        raise UserError(f"{path}: records a failed fit ({str(rec['error'])[:200]}); it has "
+                        "no values")
     if not isinstance(rec, dict) or "parameters" not in rec or "free" not in rec:
         raise UserError(f"{path}: not a fit.json (no parameters/free)")
-    check_fit_record(rec, path, need_ship=require_success)
-    if require_success and not rec.get("solver", {}).get("success"):
+    solver = rec.get("solver")
+    if require_success and not (isinstance(solver, dict) and solver.get("success") is True):
         raise UserError(f"{path}: the fit did not succeed (solver.success is false); "
                         "predictions from it would not be trustworthy")
+    check_fit_record(rec, path, need_ship=require_success)
     rec["_path"] = path
     return rec
 

@@ -126,8 +126,10 @@ def test_tiny_sigma_is_refused_naming_trial_and_field(tmp_path):
     ({"ship": KVLCC2_L7, "parameters": {}, "free": ["N_r"]}, "parameters"),
     ({"ship": KVLCC2_L7, "parameters": 3, "free": 5}, "free"),
     ({"ship": KVLCC2_L7, "parameters": {}, "free": [], "solver": 1}, "solver"),
-    ({"ship": KVLCC2_L7, "parameters": {"N_r": {"value": 1}}, "free": ["N_r"],
-      "covariance": {"matrix": [[1, 2]]}}, "covariance.matrix"),
+    ({"ship": KVLCC2_L7, "parameters": {"N_r": {"value": 1}}, "free": ["N_r"]},
+     "parameters.N_r.prior"),
+    ({"ship": KVLCC2_L7, "parameters": {"N_r": {"value": 1, "prior": {"mean": 1, "std": 1}}},
+      "free": ["N_r"], "covariance": {"matrix": [[1, 2]]}}, "covariance.matrix"),
     ({"ship": KVLCC2_L7, "parameters": {}, "free": [], "residuals": [{"trial": 1}]},
      "residuals[0]"),
 ])
