@@ -381,6 +381,14 @@ class _Validator:
             if tid not in ids:
                 self.fail("fit", "forward",
                           f"no trial {short_repr(tid)} (trials: {short_repr(known)})")
+        for qname, sig in (fit.get("sigma") or {}).items():
+            values = [abs(q.target) for t in ts.trials for q in t.measured
+                      if q.quantity == qname and q.sigma is None]
+            floor = SIGMA_REL_MIN * max(values + [1.0])
+            if sig < floor:
+                self.fail("fit", f"sigma.{qname}", f"{sig:.3g} is below {SIGMA_REL_MIN:g} of "
+                          f"the values it weights (up to {max(values + [1.0]):g}): no "
+                          "measurement is that exact")
         for item in fit.get("soft") or []:
             tid, _, qty = item.partition(":")
             if tid not in ids:

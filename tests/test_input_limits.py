@@ -110,6 +110,14 @@ def test_fit_section_is_validated(tmp_path, fit, fragment):
     assert fragment in str(info.value)
 
 
+def test_tiny_default_sigma_of_the_fit_section_is_refused(tmp_path):
+    doc = shipped_doc()
+    del doc["trials"][0]["measured"][0]["sigma"]
+    doc["fit"] = {"sigma": {"overshoot_deg": 1e-300}}
+    with pytest.raises(TrialDataError, match="field 'sigma.overshoot_deg': 1e-300 is below"):
+        load_trialset(write(tmp_path, doc))
+
+
 def test_tiny_sigma_is_refused_naming_trial_and_field(tmp_path):
     doc = shipped_doc()
     doc["trials"][0]["measured"][0]["sigma"] = 1e-300
