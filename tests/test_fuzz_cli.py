@@ -7,7 +7,8 @@ inf, huge, negative, unicode, slash and @ lists) and paths in a temporary folder
 are the shipped ones and a synthetic one, mutated at a random place; fit.json records are made
 up. Fits are kept out of the expensive paths: `fit` and `study` get arguments that fail
 validation early. Select the profile with HYPOTHESIS_PROFILE=slow or
-`--hypothesis-profile=slow` (tests/conftest.py): the default one runs in about a minute here.
+`--hypothesis-profile=slow` (tests/conftest.py): the default one runs in under half a minute
+here, the slow one in about five.
 """
 
 import contextlib
@@ -27,8 +28,11 @@ from shipident.trials import list_trialsets, load_trialset
 
 pytestmark = pytest.mark.integration
 
-#: the loaded profile's example count; each test below takes its share of it
+#: the loaded profile's example count (tests/conftest.py); each test below runs its share of
+#: FUZZ times it (default profile: about 1100 cases in under half a minute here; slow: ten
+#: times as many)
 BASE = settings.default.max_examples
+FUZZ = 3
 EXIT_CODES = {0, 1, 2, 3}
 SHIPS = ["kvlcc2_l7", "kvlcc2", "catamaran", "herso1", "roro1", "roro2"]
 #: ships cheap enough to simulate many times (the others appear with arguments that fail first)
@@ -123,7 +127,7 @@ def _options(names, values):
         lambda pairs: [x for pair in pairs for x in pair])
 
 
-@settings(max_examples=max(10, BASE // 2), **FAST)
+@settings(max_examples=max(10, FUZZ * BASE // 2), **FAST)
 @given(ship=st.sampled_from(SHIPS + ["nope", "", "ΚΒ"]), spec=st.sampled_from(SPECS),
        opts=_options(CONDITION_OPTIONS + ["--set", "--json"], _values),
        cheap=st.booleans())
@@ -139,7 +143,7 @@ def test_simulate_never_tracebacks(workdir, ship, spec, opts, cheap):
         assert -5.0 <= rec["metrics"].get("speed_loss_pct", 0.0) <= 100.0, (argv, rec)
 
 
-@settings(max_examples=max(10, BASE // 4), **FAST)
+@settings(max_examples=max(10, FUZZ * BASE // 4), **FAST)
 @given(opts=_options(CONDITION_OPTIONS + ["--set"], _values),
        specs=st.lists(st.sampled_from(SPECS[:6] + ["", ",", "turn:90", "x=1"]), max_size=3),
        out=st.sampled_from(["twin.yaml", "twin.txt", ""]))
@@ -156,7 +160,7 @@ def test_synth_into_a_missing_folder_is_a_user_error(workdir):
                   "no/such/dir/twin.yaml"], workdir) == 1
 
 
-@settings(max_examples=max(10, BASE // 2), **FAST)
+@settings(max_examples=max(10, FUZZ * BASE // 2), **FAST)
 @given(cmd=st.sampled_from(["fit", "study loo", "study particulars"]),
        trialset=st.sampled_from(["nope", "no/such.yaml", "", "ζ.yaml"]),
        opts=_options(["--free", "--prior-weight", "--only", "--exclude", "--case", "--kinds",
@@ -167,7 +171,7 @@ def test_fit_and_study_fail_early_without_traceback(workdir, cmd, trialset, opts
     assert check(argv, workdir) == 1
 
 
-@settings(max_examples=max(10, BASE // 2), **FAST)
+@settings(max_examples=max(10, FUZZ * BASE // 2), **FAST)
 @given(argv=st.lists(st.one_of(
     st.sampled_from(["trials", "list", "show", "ships", "params", "report", "predict",
                      "compare", "--json", "--help", "--version", "--case", "--samples",
@@ -244,7 +248,7 @@ def _mutate(doc, path, value, mode):
     return doc
 
 
-@settings(max_examples=max(20, BASE), **FAST)
+@settings(max_examples=max(20, FUZZ * BASE), **FAST)
 @given(data=st.data(), name=st.sampled_from(sorted(DOCS)), value=_leaves,
        mode=st.sampled_from(["replace", "delete", "duplicate"]))
 def test_mutated_trial_files_never_traceback(workdir, data, name, value, mode):
@@ -260,7 +264,7 @@ def test_mutated_trial_files_never_traceback(workdir, data, name, value, mode):
     check(["trials", "show", str(file), "--json"], workdir)
 
 
-@settings(max_examples=max(5, BASE // 10), **FAST)
+@settings(max_examples=max(5, FUZZ * BASE // 10), **FAST)
 @given(data=st.data(), value=_leaves, mode=st.sampled_from(["replace", "delete", "duplicate"]))
 def test_compare_of_a_mutated_file_never_tracebacks(workdir, data, value, mode):
     """compare simulates every trial of the (four-trial) synthetic KVLCC2 L7 file."""
@@ -275,7 +279,7 @@ def test_compare_of_a_mutated_file_never_tracebacks(workdir, data, value, mode):
     check(["compare", str(file), "--json"], workdir)
 
 
-@settings(max_examples=max(10, BASE // 4), **FAST)
+@settings(max_examples=max(10, FUZZ * BASE // 4), **FAST)
 @given(text=st.one_of(
     st.text(max_size=200),
     st.sampled_from(["a: &a [*a]", "[" * 5000, "{" * 100 + "}" * 100, "a: 1\na: 2",
@@ -314,7 +318,7 @@ FIT = {"trialset": "kvlcc2_l7", "ship": "kvlcc2_l7", "case": None, "free": ["N_r
        "prior_weight": 1.0, "notes": []}
 
 
-@settings(max_examples=max(10, BASE // 4), **FAST)
+@settings(max_examples=max(10, FUZZ * BASE // 4), **FAST)
 @given(rec=st.one_of(_json, st.builds(lambda *a: a, st.data(), _leaves,
                                       st.sampled_from(["replace", "delete"]))),
        cmd=st.sampled_from(["predict", "report"]))
@@ -330,4 +334,31 @@ def test_made_up_fit_json_never_tracebacks(workdir, rec, cmd):
     except (ValueError, TypeError):  # a value JSON cannot hold
         return
     argv = ["predict", str(folder), "turn:35"] if cmd == "predict" else ["report", str(folder)]
+    check(argv, workdir)
+
+
+# -- a tiny twin (one free parameter, two trials), fitted with fuzzed options ------------------
+@pytest.fixture(scope="module")
+def twin(workdir):
+    path = workdir / "twin.yaml"
+    assert check(["synth", CHEAP_SHIP, "--manoeuvres", "turn:35,zigzag:10/10", "--set",
+                  "N_r=-0.04", "--out", str(path)], workdir) == 0
+    return path
+
+
+_FIT_OPTIONS = {
+    "--free": ["N_r", "N_r,Y_v", "nope", "", "N_r,N_r", "u0"],
+    "--prior-weight": ["0", "1", "1e9", "-1", "nan", "x"],
+    "--only": ["turn_35_1", "nope", ""], "--exclude": ["zigzag_10_10_2", "turn_35_1", "nope"],
+    "--kinds": ["simulation", "sea_trial", "estimate,simulation", "nope"],
+    "--case": ["1", "0", "x"],
+}
+
+
+@settings(max_examples=max(5, FUZZ * BASE // 5), **FAST)
+@given(opts=st.lists(st.sampled_from(sorted(_FIT_OPTIONS)).flatmap(
+    lambda n: st.sampled_from(_FIT_OPTIONS[n]).map(lambda v: [n, v])), max_size=3))
+def test_fit_of_a_tiny_twin_never_tracebacks(workdir, twin, opts):
+    argv = ["fit", str(twin), "--free", "N_r", "--kinds", "simulation",
+            *[x for pair in opts for x in pair], "--json"]
     check(argv, workdir)
