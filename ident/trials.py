@@ -27,6 +27,10 @@ KINDS = ("sea_trial", "simulation", "estimate")
 #: effective dof at most, no residual beyond this many sigma, every fitted value within this
 #: many percent of its measurement.
 FIT_TARGETS = ("chi2_per_dof", "max_abs_z", "within_pct")
+#: the top-level keys of a trial file (docs/trial-files.md); any other is refused, so a
+#: misspelt section is not silently ignored
+TOP_LEVEL_KEYS = ("schema", "name", "ship", "title", "sources", "length_unit", "particulars",
+                  "cases", "trials", "readings", "fit")
 REQUIRED_PARTICULARS = ("Lpp_m", "B_m", "T_m", "rho_kg_m3")
 _ID_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
 # Suffixes whose values are physical sizes and so must be positive.
@@ -250,6 +254,12 @@ class _Validator:
     def trialset(self, doc):
         if not isinstance(doc, dict):
             self.fail(None, None, f"must be a mapping at the top level, got {type(doc).__name__}")
+        unknown = sorted(str(k) for k in doc if not str(k).startswith("x-")
+                         and k not in TOP_LEVEL_KEYS)
+        if unknown:
+            self.fail("top level", None, f"unknown keys {short_repr(unknown)} (known: "
+                      f"{', '.join(TOP_LEVEL_KEYS)}; a key starting with x- is ignored, for "
+                      "YAML anchors)")
         schema = self.require(doc, "schema", "top level")
         if schema != 1:
             self.fail("top level", "schema",

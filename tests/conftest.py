@@ -18,7 +18,7 @@ from shipident.ships import load_ship
 from shipident.synth import synth_trialset, write_synth
 
 # Hypothesis profiles: "default" keeps the suite's property tests quick (the fuzz module,
-# tests/test_fuzz_cli.py, takes shares of its max_examples and runs in about a minute here);
+# tests/test_fuzz_cli.py, scales its max_examples and runs in under half a minute here);
 # "slow" is the full run. Select with HYPOTHESIS_PROFILE=slow or --hypothesis-profile=slow.
 settings.register_profile("default", max_examples=100, deadline=None)
 settings.register_profile("slow", max_examples=1000, deadline=None)

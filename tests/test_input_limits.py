@@ -110,6 +110,16 @@ def test_fit_section_is_validated(tmp_path, fit, fragment):
     assert fragment in str(info.value)
 
 
+def test_unknown_top_level_key_is_refused_but_x_keys_hold_anchors(tmp_path):
+    doc = shipped_doc()
+    doc["trails"] = []
+    with pytest.raises(TrialDataError, match=r"top level: unknown keys \['trails'\]"):
+        load_trialset(write(tmp_path, doc))
+    del doc["trails"]
+    doc["x-approach"] = {"u0": "1.179 m/s"}
+    assert load_trialset(write(tmp_path, doc)).ship == KVLCC2_L7
+
+
 def test_tiny_default_sigma_of_the_fit_section_is_refused(tmp_path):
     doc = shipped_doc()
     del doc["trials"][0]["measured"][0]["sigma"]
