@@ -33,6 +33,12 @@ def _runs():
             yield ship, case, spec, {}, ""
         for kw, label in VARIANTS:
             yield ship, case, "turn:35", kw, label
+    # the catamaran's jets deflect at most 30 deg: its turns beyond are refused, so its turns
+    # are also recorded at the limit (the same metrics its turn:35 gave when it was clipped)
+    for spec in ("turn:30", "turn:-30", "williamson:30"):
+        yield "catamaran", None, spec, {}, ""
+    for kw, label in VARIANTS:
+        yield "catamaran", None, "turn:30", kw, label
     yield "roro1", None, "crashstop", {"conditions": {"csp": "off"}}, "csp off"
     yield "roro2", None, "crashstop", {"conditions": {"csp": "on"}}, "csp on"
     yield "catamaran", None, "turn:0", {"conditions": {"rpm": "1940/600"}}, "rpm 1940/600"
