@@ -91,7 +91,7 @@ def _row(criterion, spec, value, unit, limit, note, applies):
             "note": note, "applies": applies}
 
 
-def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False):
+def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False, max_rudder_deg=35.0):
     """Check the MSC.137(76) criteria that `metrics_by_spec` allows.
 
     `L` ship length (m), `V` test speed (m/s), `metrics_by_spec` {spec text: metrics dict as
@@ -101,10 +101,11 @@ def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False):
     (value <= limit, so a value exactly at the limit passes with margin 0), note, applies}.
 
     Which specs feed which criterion:
-      advance, tactical_diameter   every `turn:DELTA` with |DELTA| >= 35 (both sides are
-                                   separate specs, each checked); a smaller steering angle is
-                                   not assessed, since the standard asks for 35 deg or the
-                                   maximum rudder angle permissible at the test speed
+      advance, tactical_diameter   every `turn:DELTA` with |DELTA| >= min(35, max_rudder_deg)
+                                   (both sides are separate specs, each checked); a smaller
+                                   steering angle is not assessed, since the standard asks for
+                                   35 deg or the maximum rudder angle permissible at the test
+                                   speed (`max_rudder_deg`, the ship's limit)
       initial_turning              `zigzag:10/10` (any first side): initial_turning_track_m
       overshoot_10_first/second    `zigzag:10/10`: overshoot_deg[0], overshoot_deg[1]
       overshoot_20_first           `zigzag:20/20`: overshoot_deg[0]
@@ -124,7 +125,7 @@ def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False):
     for text, metrics in metrics_by_spec.items():
         spec = parse_spec(text)
         metrics = metrics or {}
-        if spec.kind == "turn" and abs(spec.delta_deg) >= 35.0:
+        if spec.kind == "turn" and abs(spec.delta_deg) >= min(35.0, max_rudder_deg):
             side = "starboard" if spec.delta_deg > 0 else "port"
             rudder = (f"{side} turn at {abs(spec.delta_deg):g} deg steering angle "
                       f"(35 deg or max rudder required)")

@@ -11,6 +11,7 @@ the text the report shows in its place, never raised.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -27,7 +28,8 @@ from .studies import read_studies
 from .trials import Trial, TrialSet, load_trialset
 
 #: The manoeuvres of the IMO table, at the ship's service speed.
-IMO_SPECS = ("turn:35", "turn:-35", "zigzag:10/10", "zigzag:20/20", "crashstop")
+#: the standard's manoeuvres; the turns run at 35 deg or the ship's largest angle if smaller
+IMO_SPECS = ("turn:{delta:g}", "turn:-{delta:g}", "zigzag:10/10", "zigzag:20/20", "crashstop")
 
 
 @dataclass
@@ -262,13 +264,14 @@ def _imo(model):
     fitted_ship = model._ship(model.values)
     imo = ImoData(applicability(ship.L, high_speed_craft=False), ship.U_service)
     metrics_by = {}
-    for spec in IMO_SPECS:
+    delta = min(35.0, math.degrees(ship.delta_max))
+    for spec in (s.format(delta=delta) for s in IMO_SPECS):
         try:
             metrics_by[spec] = simulate(fitted_ship, spec).metrics  # nominal values only
         except ShipidentError as exc:
             imo.notes.append(f"{spec}: {exc}")
     try:
-        imo.rows = imo_criteria(ship.L, ship.U_service, metrics_by)
+        imo.rows = imo_criteria(ship.L, ship.U_service, metrics_by, max_rudder_deg=delta)
     except ShipidentError as exc:  # a UserError among them: no length or speed to check with
         imo.notes.append(str(exc))
     return imo

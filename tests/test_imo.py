@@ -166,3 +166,12 @@ def test_rows_outside_scope_are_flagged():
     assert len(rows) == 1
     assert rows[0]["applies"] is False and rows[0]["note"].startswith("not applicable")
     assert rows[0]["passed"] is True  # the numbers are still checked, for information
+
+
+def test_a_ship_whose_rudder_stops_short_of_35_deg_is_assessed_at_its_limit():
+    """MSC.137(76): 35 deg or the maximum rudder angle permissible; a 30-degree turn counts for
+    a ship whose limit is 30 deg, and not for one that could turn at 35."""
+    metrics = {"turn:30": {"advance_m": 100.0, "tactical_diameter_m": 120.0}}
+    assessed = imo_criteria(60.0, 10.0, metrics, max_rudder_deg=30.0)
+    assert {r["criterion"] for r in assessed} == {"advance", "tactical_diameter"}
+    assert imo_criteria(60.0, 10.0, metrics) == []
