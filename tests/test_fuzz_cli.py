@@ -152,9 +152,6 @@ def test_synth_never_tracebacks(workdir, opts, specs, out):
     check(argv, workdir)
 
 
-@pytest.mark.xfail(reason="output paths are the output-writing work's (issue 17, output part): "
-                          "synth into a missing folder raises FileNotFoundError today",
-                   strict=False)
 def test_synth_into_a_missing_folder_is_a_user_error(workdir):
     assert check(["synth", CHEAP_SHIP, "--manoeuvres", "turn:35", "--out",
                   "no/such/dir/twin.yaml"], workdir) == 1
