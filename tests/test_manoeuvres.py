@@ -94,8 +94,14 @@ def test_produces_and_fittable_are_registry_names(kind):
 
 @pytest.mark.parametrize("kind,text", [(k, t) for k, t in ALL if k != "spiral"])
 def test_protocol_phases_end_in_events(kind, text):
-    # the catamaran has every propulsor mode, so every kind gets its protocol
+    # the catamaran has every propulsor mode, so every kind gets its protocol; its jets
+    # deflect 30 deg, so a 35-degree sample is refused (its 30-degree samples are checked)
     cond = {"rpm": "1940/600"} if text == "turn:0" else None  # turns on differential thrust
+    delta = getattr(parse_spec(text), "delta_deg", None) or 0.0
+    if abs(delta) > 30.0:
+        with pytest.raises(UserError, match=r"beyond the limit of ship 'catamaran' \(30 deg\)"):
+            prepare("catamaran", text, conditions=cond)
+        return
     setup = prepare("catamaran", text, conditions=cond)
     proto = setup.protocol
     assert isinstance(proto, Protocol) and proto.spec is setup.spec
