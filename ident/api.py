@@ -17,12 +17,11 @@ from .identification.result import FitResult
 from .models.ship import Ship
 from .outputs import check_output_file
 from .predict import load_fit as _read_fit
-from .ships import build_ship_from
-from .ships import load_ship as _load_builtin
+from .ships import ship_from
 from .simulation import SimulationResult
 from .simulation import simulate as _simulate
 from .synth import synth_trialset, write_synth
-from .trials import TrialSet, load_trialset
+from .trials import TrialSet
 
 #: The keywords `fit` accepts besides free, kinds and prior_weight.
 FIT_OPTIONS = ("only", "exclude", "case", "start", "quiet", "convex_start", "ship", "forward",
@@ -45,10 +44,7 @@ def load_ship(name_or_file: str | Path, case: int | None = None) -> Ship:
     Ship
         The assembled model: parameters, right-hand side, operation.
     """
-    text = str(name_or_file)
-    if text.endswith((".yaml", ".yml")) or "/" in text or "\\" in text:
-        return build_ship_from(load_trialset(text), case)
-    return _load_builtin(text, case)
+    return ship_from(str(name_or_file), case)
 
 
 def _conditions(conditions: Mapping) -> dict:

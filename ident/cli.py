@@ -22,7 +22,7 @@ from .jsonio import dump
 from .outputs import check_output_dir, check_output_file, new_fit_id
 from .predict import FittedModel, load_fit, predictor_for
 from .report import write_fit_dir, write_report
-from .ships import known_ships, load_ship
+from .ships import known_ships, load_ship, looks_like_file, ship_data, ship_for, ship_from
 from .simulation import simulate
 from .studies import leave_one_out, particulars_sensitivity, write_study
 from .synth import synth_trialset, write_synth
@@ -199,11 +199,24 @@ def cmd_ships(args):
 
 
 def cmd_params(args):
-    ship = load_ship(args.ship, case=args.case)
+    ship = ship_from(args.ship, args.case)
     records = ship.params.to_records()
+    origins = {}
+    if looks_like_file(args.ship):  # which particulars the file gave, which the built-in ship
+        data = ship_data(load_trialset(args.ship), args.case)
+        origins = {k: {"value": data.particulars[k], "origin": o} for k, o in data.origins.items()}
     if args.json:
-        emit_json({"ship": ship.name, "case": ship.case, "parameters": records})
+        out = {"ship": ship.name, "case": ship.case, "parameters": records}
+        if origins:
+            out["file"] = args.ship
+            out["particulars"] = origins
+        emit_json(out)
         return 0
+    if origins:
+        for origin, label in (("file", f"from {args.ship}"),
+                              ("built-in", f"from the built-in ship {ship.name}")):
+            names = [k for k, v in origins.items() if v["origin"] == origin]
+            print(f"particulars {label}: {', '.join(names) if names else 'none'}")
     rows = [{**r, "value": _fmt(r["value"]), "lo": _fmt(r["lo"]), "hi": _fmt(r["hi"])}
             for r in records]
     _table(rows, ["name", "unit", "value", "lo", "hi", "source"])
@@ -431,7 +444,7 @@ def cmd_compare(args):
 
     def ship_for_case(case):
         if case not in ships:
-            ships[case] = load_ship(ts.ship, case=case)
+            ships[case] = ship_for(ts, case)
         return ships[case]
 
     records, failed = compare_trialset(ts, ship_for_case, predictor)

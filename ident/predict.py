@@ -22,8 +22,9 @@ from .errors import ShipidentError, UserError
 from .fitrecord import check_fit_record
 from .identification.finite import partial
 from .identification.verification import sign_changes
-from .ships import load_ship
+from .ships import load_ship, ship_for
 from .simulation import SimulationResult, simulate
+from .trials import list_trialsets, load_trialset
 
 FD_STEP = 1e-3  # central-difference step, in units of each parameter's posterior std
 
@@ -52,6 +53,23 @@ def load_fit(fit_dir, require_success=True):
     return rec
 
 
+def fitted_ship(rec, case):
+    """The ship a fit was made with, for its `case`: built from the fit's trial file
+    (`trialset_file`) when that is a user's file, whose particulars the fit honoured; the
+    built-in ship for a shipped set (or a record that names no file)."""
+    path = rec.get("trialset_file") or ""
+    if path and os.path.isfile(path):
+        ts = load_trialset(path)
+        if ts.ship == rec["ship"]:
+            return ship_for(ts, case)
+    elif path and not (rec.get("trialset") in list_trialsets()
+                       and os.path.basename(path) == f"{rec.get('trialset')}.yaml"):
+        raise UserError(f"{rec.get('_path', 'fit.json')}: the fit's trial file {path} is gone; "
+                        "its ship was built from that file's particulars (restore the file "
+                        "to predict with this fit)")
+    return load_ship(rec["ship"], case=case)
+
+
 class FittedModel:
     """A ship with a fit's values and covariance."""
 
@@ -67,7 +85,7 @@ class FittedModel:
         self.rec = rec
         fit_case = rec.get("case")
         self.case = fit_case if case is None else case
-        self.ship = load_ship(rec["ship"], case=self.case)
+        self.ship = fitted_ship(rec, self.case)
         self.free = list(rec["free"])
         fitted = np.array([rec["parameters"][n]["value"] for n in self.free])
         C = np.array(rec["covariance"]["matrix"], dtype=float) if self.free else np.zeros((0, 0))

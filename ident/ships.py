@@ -3,26 +3,51 @@
 A built-in ship's particulars live in its trial file (trialdata/NAME.yaml). `ship_data` reads
 them, with a case's changes and any particulars a study replaces, into the `ShipData` that the
 builders in `shipident.models` take; `load_ship` builds and caches the ship.
+
+A user's trial file names a built-in ship in `ship:` and gives its own particulars; those the
+file omits take the built-in ship's values. `ship_for(ts, case)` is the one way a loaded trial
+set becomes a ship: the cached built-in ship when `ts` is that ship's shipped file, else a ship
+built from the file's particulars (cached per file path and modification time).
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
+from pathlib import Path
 
 from .errors import UserError, short_repr
 from .models.ship import Ship
 from .models.shipdata import ShipData
 from .models.ships import build, known_ships
-from .trials import TrialSet, load_trialset
+from .trials import TrialSet, load_trialset, resolve
 
-__all__ = ["ShipData", "build_ship", "build_ship_from", "known_ships", "load_ship", "ship_data"]
+__all__ = ["ShipData", "build_ship", "build_ship_from", "is_shipped", "known_ships", "load_ship",
+           "looks_like_file", "ship_data", "ship_for", "ship_from"]
 
 _CACHE: dict = {}
+_FILE_CACHE: dict = {}  # (path, mtime_ns, size, case) -> Ship built from a user's file
 
 
 def _check_case(name: str, case) -> None:
     if case is not None and (isinstance(case, bool) or not isinstance(case, int)):
         raise UserError(f"ship {name!r}: case must be a whole number, got {case!r}")
+
+
+def is_shipped(ts: TrialSet) -> bool:
+    """Whether `ts` is the shipped trial file of its ship (trialdata/SHIP.yaml), not a
+    user's file that names that ship."""
+    if ts.ship not in known_ships():
+        return False
+    try:
+        return Path(ts.file).resolve() == resolve(ts.ship).resolve()
+    except (OSError, UserError):
+        return False
+
+
+def _unknown_ship(ts: TrialSet) -> UserError:
+    return UserError(f"{ts.file}: top level: ship: {short_repr(ts.ship)} is not a built-in "
+                     f"ship (known ships: {', '.join(known_ships())})")
 
 
 def ship_data(source: str | TrialSet, case: int | None = None,
@@ -32,7 +57,9 @@ def ship_data(source: str | TrialSet, case: int | None = None,
     Parameters
     ----------
     source : str or TrialSet
-        A built-in ship's name (its trial file is trialdata/NAME.yaml) or a loaded trial set.
+        A built-in ship's name (its trial file is trialdata/NAME.yaml) or a loaded trial set
+        (a user's file: the particulars it omits take its built-in ship's values, and
+        `ShipData.origins` says which came from where).
     case : int, optional
         The ship's case; its changes are applied. For a ship with cases and no case given the
         first case's particulars are used (the builder says so in the ship's title).
@@ -47,23 +74,37 @@ def ship_data(source: str | TrialSet, case: int | None = None,
     if isinstance(source, str) and source not in known_ships():
         raise UserError(f"unknown ship {source!r}; known ships: {', '.join(known_ships())}")
     ts = source if isinstance(source, TrialSet) else load_trialset(source)
+    if ts.ship not in known_ships():
+        raise _unknown_ship(ts)
     _check_case(ts.ship, case)
     if case is not None and not ts.cases:
         raise UserError(f"ship {ts.ship!r} has no cases; do not give --case")
+    shipped = is_shipped(ts)
+    where = f"trialdata/{ts.ship}.yaml" if shipped else str(ts.file)
+    values, origins = _values(ts, case), {}
+    if not shipped:  # a user's file: what it omits, the built-in ship gives
+        base = load_trialset(ts.ship)
+        base_case = case if case in base.cases else (min(base.cases) if base.cases else None)
+        inherited = {k: v for k, v in _values(base, base_case).items() if k not in values}
+        origins = {**dict.fromkeys(values, "file"), **dict.fromkeys(inherited, "built-in")}
+        values = {**inherited, **values}
+    changed = dict(changes or {})
+    unknown = sorted(set(changed) - set(values))
+    if unknown:
+        raise UserError(f"{where}: no particulars {unknown} to replace")
+    values.update(changed)
+    title = ts.title + ("" if not changed else f" (particulars changed: {changed})")
+    return ShipData(name=ts.ship, title=title, particulars=values, where=where, case=case,
+                    cases={n: c.title for n, c in ts.cases.items()}, origins=origins)
+
+
+def _values(ts: TrialSet, case: int | None) -> dict:
+    """The particulars of `ts` with the changes of `case` (default the first case) applied."""
     effective = case if case is not None or not ts.cases else min(ts.cases)
     names = list(ts.particulars)
     if effective in ts.cases:
         names += [k for k in ts.cases[effective].changes if k not in ts.particulars]
-    values = {k: ts.particular(k, effective) for k in names}
-    changed = dict(changes or {})
-    unknown = sorted(set(changed) - set(values))
-    if unknown:
-        raise UserError(f"trialdata/{ts.ship}.yaml: no particulars {unknown} to replace")
-    values.update(changed)
-    title = ts.title + ("" if not changed else f" (particulars changed: {changed})")
-    return ShipData(name=ts.ship, title=title, particulars=values,
-                    where=f"trialdata/{ts.ship}.yaml", case=case,
-                    cases={n: c.title for n, c in ts.cases.items()})
+    return {k: ts.particular(k, effective) for k in names}
 
 
 def _build(data: ShipData, **options) -> Ship:
@@ -79,8 +120,41 @@ def _build(data: ShipData, **options) -> Ship:
 
 def build_ship_from(ts: TrialSet, case: int | None = None, **options) -> Ship:
     """A freshly built ship from a loaded trial set whose `ship:` names a built-in ship, with
-    that file's particulars (a variant file of a sensitivity study, say)."""
+    that file's particulars (a variant file of a sensitivity study, say); those it omits take
+    the built-in ship's values."""
     return _build(ship_data(ts, case), **options)
+
+
+def ship_for(ts: TrialSet, case: int | None = None) -> Ship:
+    """The ship of a loaded trial set: the cached built-in ship when `ts` is that ship's
+    shipped file, else one built from the file's particulars (the built-in ship's for those
+    it omits), cached per file path, modification time and case."""
+    if ts.ship not in known_ships():
+        raise _unknown_ship(ts)
+    if is_shipped(ts):
+        return load_ship(ts.ship, case)
+    _check_case(ts.ship, case)
+    try:
+        st = os.stat(ts.file)
+    except (OSError, ValueError):
+        return build_ship_from(ts, case)  # not a file (parsed from text): never cached
+    key = (os.path.abspath(ts.file), st.st_mtime_ns, st.st_size, case)
+    if key not in _FILE_CACHE:
+        _FILE_CACHE[key] = build_ship_from(ts, case)
+    return _FILE_CACHE[key]
+
+
+def looks_like_file(text: str) -> bool:
+    """Whether a command-line ship argument names a trial file rather than a built-in ship."""
+    return text.endswith((".yaml", ".yml")) or "/" in text or "\\" in text
+
+
+def ship_from(name_or_file: str, case: int | None = None) -> Ship:
+    """A ship by built-in name, or from a trial file's path (`ship_for` of that file)."""
+    text = str(name_or_file)
+    if looks_like_file(text):
+        return ship_for(load_trialset(text), case)
+    return load_ship(text, case)
 
 
 def build_ship(name: str, case: int | None = None, changes: Mapping[str, float] | None = None,

@@ -29,7 +29,7 @@ from .limits import check_conditions, check_metrics, check_rudder
 from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
 from .models.shallow_water import shallow_water_validity
 from .plots import plot_simulation
-from .ships import load_ship
+from .ships import ship_from
 
 #: units of the trajectory's columns (SimulationResult.to_pandas)
 COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
@@ -205,7 +205,7 @@ class SimulationResult:
 
 def _resolve_ship(ship, case):
     if isinstance(ship, str):
-        return load_ship(ship, case=case)
+        return ship_from(ship, case)
     return ship
 
 

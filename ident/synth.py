@@ -10,7 +10,7 @@ import yaml
 from .errors import UserError
 from .outputs import write_with
 from .registry import METRICS
-from .ships import load_ship
+from .ships import ship_for
 from .simulation import simulate
 from .trials import load_trialset, resolve
 
@@ -21,7 +21,8 @@ def synth_trialset(ship_name, manoeuvres, conditions=None, overrides=None, name=
                    noise=None, seed=None, quantities=None, ship=None, per_manoeuvre=None):
     """A trial-set document (dict) of simulated values.
 
-    ship_name: a built-in ship (its particulars are copied from its own trial file);
+    ship_name: a built-in ship or a trial file's path (its `ship:`, particulars, cases and
+    sources are copied from that file; the ship is built from its particulars);
     manoeuvres: spec strings; conditions: contract condition options (as written) for every
     manoeuvre; overrides: the truth {parameter: value}; noise: {quantity: sigma} adds Gaussian
     noise (registry units) with numpy seed `seed` and records that sigma; quantities: restrict
@@ -30,12 +31,14 @@ def synth_trialset(ship_name, manoeuvres, conditions=None, overrides=None, name=
     the particulars); per_manoeuvre: a list of condition mappings, one per manoeuvre,
     overriding `conditions`.
     """
-    ship = ship or load_ship(ship_name, case=case)
     base = load_trialset(ship_name)
-    base_doc = yaml.safe_load(resolve(ship_name).read_text())
+    ship = ship or ship_for(base, case)
+    # read again as written (a loaded TrialSet normalises its particulars)
+    base_doc = yaml.safe_load(resolve(ship_name).read_text(encoding="utf-8"))
+    ship_name = base.ship  # the file's `ship:`, when a file is given
     overrides = dict(overrides or {})
     rng = np.random.default_rng(seed)
-    name = name or f"{ship_name}_synth"
+    name = name or f"{base.name}_synth"
     if not re.match(r"^[A-Za-z0-9_.-]+$", name):
         raise UserError(f"synth: name {name!r} must match [A-Za-z0-9_.-]+")
     truth = ", ".join(f"{k}={v:.10g}" for k, v in sorted(overrides.items())) or "nominal"
@@ -72,6 +75,8 @@ def synth_trialset(ship_name, manoeuvres, conditions=None, overrides=None, name=
            "title": f"synthetic trials of {ship_name} ({truth})",
            "sources": {**base_doc.get("sources", {}), "synth": f"shipident synth, truth: {truth}"},
            "particulars": base_doc["particulars"], "trials": trials}
+    if "length_unit" in base_doc:
+        doc["length_unit"] = base_doc["length_unit"]
     if base.cases:
         doc["cases"] = base_doc["cases"]
     return doc

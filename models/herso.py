@@ -426,7 +426,7 @@ def build_herso1(data: ShipData) -> Ship:
         For a case not in ``data.cases`` (1..5).
     """
     case, note = _case(data)
-    pt = dict(data.particulars)
+    pt = data  # read through ShipData, so the data layer knows which particulars were read
     L, d, rho = pt["Lpp_m"], pt["T_m"], pt["rho_kg_m3"]
     n_max = pt["rpm_max_rpm"] / 60.0
     U_ref = 18.0 * KMH  # seed 002 Sec. 5: design speed 18 km/h
@@ -440,7 +440,8 @@ def build_herso1(data: ShipData) -> Ship:
              BowThruster()]
     title = f"{data.title} -- case {case}: {data.cases[case]}" + (f" ({note})" if note else "")
     return Ship.build(
-        name=data.name, case=case, title=title, particulars=pt, params=params, components=comps,
+        name=data.name, case=case, title=title, particulars=dict(data.particulars),
+        params=params, components=comps,
         const=const, U_service=U_ref, delta_max=math.radians(pt["delta_max_deg"]),
         # 4 deg/s: Lloyd's Register Rules for Inland Waterways Ships Pt 5 Ch 15 2.1.2 (power-
         # driven steering, an average 4 deg/s through the whole arc at full speed;

@@ -28,6 +28,13 @@ class ShipData:
         The ship's case (a retrofit variant), None for a ship without cases.
     cases : Mapping[int, str]
         Case number -> title, for ships that have cases.
+    origins : Mapping[str, str]
+        Particular name -> where its value came from: ``"file"`` (the trial file given) or
+        ``"built-in"`` (the built-in ship's own file, for a particular a user's file omits);
+        empty for a built-in ship's own file.
+    read : set
+        The particulars read so far through ``data[key]`` and ``key in data`` (the data layer
+        names the particulars no builder read).
     """
 
     name: str
@@ -36,13 +43,17 @@ class ShipData:
     where: str = ""
     case: int | None = None
     cases: Mapping = field(default_factory=dict)
+    origins: Mapping = field(default_factory=dict)
+    read: set = field(default_factory=set, compare=False, repr=False)
 
     def __getitem__(self, key):
         """The value of particular `key`; UserError naming the source if there is none."""
+        self.read.add(key)
         try:
             return self.particulars[key]
         except KeyError:
             raise UserError(f"{self.where}: ship {self.name!r} has no particular {key!r}") from None
 
     def __contains__(self, key):
+        self.read.add(key)
         return key in self.particulars

@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import ManoeuvreError, SolveError, UserError
 from ..models.ship import Ship
 from ..outputs import new_fit_id
-from ..ships import load_ship
+from ..ships import ship_for
 from ..shooting import prepare_trial
 from ..trials import TrialSet, load_trialset
 from .analysis import analyse
@@ -99,7 +99,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     polish = (polish or polish_solver.DEFAULTS).validate()
     trials, data, skipped = fit_selection(ts, case, only, exclude, kinds, forward)
     forward = forward_ids(spec, forward)
-    ship = ship or load_ship(ts.ship, case=case)
+    ship = ship or ship_for(ts, case)
     param_priors = {k: v for k, v in (spec.get("priors") or {}).items()
                     if not str(k).startswith("u0:")}
     priors = priors_for(ship, free, param_priors)

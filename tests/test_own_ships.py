@@ -1,0 +1,127 @@
+"""Own ships (docs/cli.md, "Own ships"): a user's trial file is accepted wherever a ship name
+is, and its particulars are the ones its ship is built with."""
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from shipident.cli import main
+from shipident.identification.fitting import fit
+from shipident.ships import load_ship, ship_data, ship_for
+from shipident.synth import synth_trialset, write_synth
+from shipident.trials import load_trialset
+
+pytestmark = pytest.mark.integration
+
+SHIPPED = Path(__file__).resolve().parent.parent / "trialdata"
+
+
+def run(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def _copy(tmp_path, name="kvlcc2_l7", scale=None, drop=(), edit=None, stem=None):
+    """A user's copy of a shipped trial file, its Lpp_m and B_m scaled by `scale`."""
+    doc = yaml.safe_load((SHIPPED / f"{name}.yaml").read_text(encoding="utf-8"))
+    stem = stem or f"my_{name}"
+    doc["name"] = stem
+    if scale is not None:
+        for key in ("Lpp_m", "B_m"):
+            doc["particulars"][key]["value"] *= scale
+    for key in drop:
+        del doc["particulars"][key]
+    if edit:
+        edit(doc)
+    path = tmp_path / f"{stem}.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def _td(capsys, ship):
+    code, out, err = run(capsys, "simulate", ship, "turn:35", "--json")
+    assert code == 0, err
+    return json.loads(out)["metrics"]["tactical_diameter_m"]
+
+
+def test_simulate_file_honours_its_particulars(capsys, tmp_path):
+    builtin = _td(capsys, "kvlcc2_l7")
+    same = _td(capsys, _copy(tmp_path, stem="same"))
+    scaled = _td(capsys, _copy(tmp_path, scale=1.2, stem="scaled"))
+    assert same == builtin  # bit for bit
+    assert abs(scaled / builtin - 1) > 0.05  # a 20 % longer and wider hull turns wider
+
+
+def test_omitted_particulars_take_the_builtin_values(capsys, tmp_path):
+    path = _copy(tmp_path, drop=("HR_m", "AR_m2"))
+    data = ship_data(load_trialset(path))
+    builtin = ship_data("kvlcc2_l7")
+    assert data.particulars == builtin.particulars
+    assert data.origins["HR_m"] == data.origins["AR_m2"] == "built-in"
+    assert data.origins["Lpp_m"] == "file"
+    assert _td(capsys, path) == _td(capsys, "kvlcc2_l7")
+    code, out, _ = run(capsys, "params", path)
+    assert code == 0
+    assert "particulars from the built-in ship kvlcc2_l7: HR_m, AR_m2" in out
+    code, out, _ = run(capsys, "params", path, "--json")
+    rec = json.loads(out)
+    assert rec["particulars"]["HR_m"]["origin"] == "built-in"
+    assert rec["particulars"]["B_m"]["origin"] == "file"
+    assert {"ship", "case", "parameters"} <= set(rec)  # the contract's fields stay
+
+
+def test_shipped_file_is_the_cached_builtin_ship():
+    ts = load_trialset("kvlcc2_l7")
+    assert ship_for(ts) is load_ship("kvlcc2_l7")
+
+
+@pytest.fixture(scope="module")
+def synth_files(tmp_path_factory):
+    """A synthetic turn of the built-in ship, and the same file with Lpp_m and B_m scaled."""
+    d = tmp_path_factory.mktemp("own")
+    doc = synth_trialset("kvlcc2_l7", ["turn:35"], quantities=["tactical_diameter_m"],
+                         overrides={"N_r": -0.055})
+    same = Path(write_synth(doc, str(d / "synth_same.yaml")))
+    for key in ("Lpp_m", "B_m"):
+        doc["particulars"][key]["value"] *= 1.2
+    scaled = Path(write_synth(doc, str(d / "synth_scaled.yaml")))
+    return same, scaled
+
+
+def test_fit_file_honours_its_particulars(synth_files):
+    same, scaled = synth_files
+    opts = {"free": ["N_r"], "kinds": ["simulation"], "convex_start": False}
+    builtin = fit(str(same), ship=load_ship("kvlcc2_l7"), **opts)
+    own = fit(str(same), **opts)
+    other = fit(str(scaled), **opts)
+    assert own.parameters["N_r"].value == builtin.parameters["N_r"].value  # bit for bit
+    assert own.residuals[0]["fitted"] == builtin.residuals[0]["fitted"]
+    assert other.parameters["N_r"].value != builtin.parameters["N_r"].value
+    # the prior's tactical diameter of the larger hull differs: the fit starts elsewhere
+    assert abs(other.chi2 - builtin.chi2) > 1e-6
+
+
+def test_predict_of_a_fit_rebuilds_from_its_file(capsys, synth_files, tmp_path):
+    _, scaled = synth_files
+    out = tmp_path / "fit"
+    code, _, err = run(capsys, "fit", scaled, "--free", "N_r", "--kinds", "simulation",
+                       "--out", out, "--json")
+    assert code == 0, err
+    code, text, err = run(capsys, "predict", out, "turn:35", "--json")
+    assert code == 0, err
+    predicted = json.loads(text)["metrics"]["tactical_diameter_m"]["value"]
+    rec = json.loads((out / "fit.json").read_text())
+    assert rec["trialset_file"] == str(scaled)
+    fitted = [r["fitted"] for r in rec["residuals"] if r["quantity"] == "tactical_diameter_m"]
+    assert predicted == pytest.approx(fitted[0], rel=1e-3)
+
+
+def test_compare_file_honours_its_particulars(capsys, synth_files):
+    same, scaled = synth_files
+    code, a, _ = run(capsys, "compare", same, "--json")
+    code2, b, _ = run(capsys, "compare", scaled, "--json")
+    assert code == code2 == 0
+    assert json.loads(a)[0]["model"] != json.loads(b)[0]["model"]
