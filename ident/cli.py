@@ -22,7 +22,15 @@ from .jsonio import dump
 from .outputs import check_output_dir, check_output_file, new_fit_id
 from .predict import FittedModel, load_fit, predictor_for
 from .report import write_fit_dir, write_report
-from .ships import known_ships, load_ship, looks_like_file, ship_data, ship_for, ship_from
+from .ships import (
+    check_ship,
+    known_ships,
+    load_ship,
+    looks_like_file,
+    ship_data,
+    ship_for,
+    ship_from,
+)
 from .simulation import simulate
 from .studies import leave_one_out, particulars_sensitivity, write_study
 from .synth import synth_trialset, write_synth
@@ -74,6 +82,7 @@ def _fmt(x, digits=6):
 
 def cmd_trials_show(args):
     ts = load_trialset(args.name)
+    check_ship(ts)  # a file whose ship: names no built-in ship is refused here, not at fit
     records = ts.records()
     if args.json:
         emit_json(records)
@@ -437,6 +446,7 @@ def cmd_synth(args):
 def cmd_compare(args):
 
     ts = load_trialset(args.trialset)
+    check_ship(ts)
     predictor = None
     if args.fit:
         predictor = predictor_for(load_fit(args.fit), ts, samples=args.samples)

@@ -16,14 +16,14 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-from .errors import UserError, short_repr
+from .errors import TrialDataError, UserError, short_repr
 from .models.ship import Ship
 from .models.shipdata import ShipData
 from .models.ships import build, known_ships
 from .trials import TrialSet, load_trialset, resolve
 
-__all__ = ["ShipData", "build_ship", "build_ship_from", "is_shipped", "known_ships", "load_ship",
-           "looks_like_file", "ship_data", "ship_for", "ship_from"]
+__all__ = ["ShipData", "build_ship", "build_ship_from", "check_ship", "is_shipped", "known_ships",
+           "load_ship", "looks_like_file", "ship_data", "ship_for", "ship_from"]
 
 _CACHE: dict = {}
 _FILE_CACHE: dict = {}  # (path, mtime_ns, size, case) -> Ship built from a user's file
@@ -46,8 +46,15 @@ def is_shipped(ts: TrialSet) -> bool:
 
 
 def _unknown_ship(ts: TrialSet) -> UserError:
-    return UserError(f"{ts.file}: top level: ship: {short_repr(ts.ship)} is not a built-in "
-                     f"ship (known ships: {', '.join(known_ships())})")
+    return TrialDataError(ts.file, "top level", "ship", f"{short_repr(ts.ship)} is not a "
+                          f"built-in ship (known ships: {', '.join(known_ships())})")
+
+
+def check_ship(ts: TrialSet) -> None:
+    """TrialDataError (file, field `ship`, the known ships) unless `ts.ship` names a built-in
+    ship; the trial commands call it first, so that a file is refused before any work."""
+    if ts.ship not in known_ships():
+        raise _unknown_ship(ts)
 
 
 def ship_data(source: str | TrialSet, case: int | None = None,
@@ -74,8 +81,7 @@ def ship_data(source: str | TrialSet, case: int | None = None,
     if isinstance(source, str) and source not in known_ships():
         raise UserError(f"unknown ship {source!r}; known ships: {', '.join(known_ships())}")
     ts = source if isinstance(source, TrialSet) else load_trialset(source)
-    if ts.ship not in known_ships():
-        raise _unknown_ship(ts)
+    check_ship(ts)
     _check_case(ts.ship, case)
     if case is not None and not ts.cases:
         raise UserError(f"ship {ts.ship!r} has no cases; do not give --case")
@@ -129,8 +135,7 @@ def ship_for(ts: TrialSet, case: int | None = None) -> Ship:
     """The ship of a loaded trial set: the cached built-in ship when `ts` is that ship's
     shipped file, else one built from the file's particulars (the built-in ship's for those
     it omits), cached per file path, modification time and case."""
-    if ts.ship not in known_ships():
-        raise _unknown_ship(ts)
+    check_ship(ts)
     if is_shipped(ts):
         return load_ship(ts.ship, case)
     _check_case(ts.ship, case)

@@ -125,3 +125,35 @@ def test_compare_file_honours_its_particulars(capsys, synth_files):
     code2, b, _ = run(capsys, "compare", scaled, "--json")
     assert code == code2 == 0
     assert json.loads(a)[0]["model"] != json.loads(b)[0]["model"]
+
+
+def test_trials_show_refuses_an_unknown_ship(capsys, tmp_path):
+    def rename(doc):
+        doc["ship"] = "my_tanker"
+    path = _copy(tmp_path, edit=rename)
+    for argv in (("trials", "show", path), ("fit", path, "--free", "N_r"), ("compare", path),
+                 ("params", path), ("simulate", path, "turn:35")):
+        code, out, err = run(capsys, *argv)
+        assert code == 1, argv
+        lines = err.strip().splitlines()
+        assert len(lines) == 1, err
+        assert str(path) in lines[0] and "field 'ship'" in lines[0] and "my_tanker" in lines[0]
+        assert "kvlcc2_l7" in lines[0]  # names the known ships
+
+
+def test_synth_file_keeps_its_ship_and_particulars(capsys, tmp_path):
+    src = _copy(tmp_path, scale=1.2)
+    out = tmp_path / "twin.yaml"
+    code, _, err = run(capsys, "synth", src, "--manoeuvres", "turn:35", "--set", "N_r=-0.05",
+                       "--out", out)
+    assert code == 0, err
+    doc = yaml.safe_load(out.read_text())
+    mine = yaml.safe_load(src.read_text())
+    assert doc["ship"] == "kvlcc2_l7" and doc["name"] == "twin"
+    assert doc["particulars"] == mine["particulars"]
+    assert "N_r=-0.05" in doc["sources"]["synth"]
+    assert "N_r" not in json.dumps(doc["particulars"])
+    td = [q["value"] for q in doc["trials"][0]["measured"]
+          if q["quantity"] == "tactical_diameter_m"]
+    code, text, _ = run(capsys, "simulate", src, "turn:35", "--set", "N_r=-0.05", "--json")
+    assert td[0] == json.loads(text)["metrics"]["tactical_diameter_m"]

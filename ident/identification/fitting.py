@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import ManoeuvreError, SolveError, UserError
 from ..models.ship import Ship
 from ..outputs import new_fit_id
-from ..ships import ship_for
+from ..ships import check_ship, ship_for
 from ..shooting import prepare_trial
 from ..trials import TrialSet, load_trialset
 from .analysis import analyse
@@ -86,6 +86,8 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         holds the solver record).
     """
     ts = trialset if isinstance(trialset, TrialSet) else load_trialset(trialset)
+    if ship is None:
+        check_ship(ts)  # before any work: the file's ship: names a built-in ship
     spec = ts.fit or {}
     free = list(free or spec.get("free") or [])
     if not free:
