@@ -82,6 +82,7 @@ def leave_one_out(trialset, free=None, prior_weight=1.0, case=None, kinds=None, 
     std, z) and `summary` (count, rms and max |z|, how many beyond Z_FAIL, refits that failed).
     """
     ts = load_trialset(trialset)
+    case = ts.fit_case(case)  # --case, else the file's fit.case (a set with cases needs one)
     ids = fitted_trials(trialset, case, kinds, only, exclude)
     if len(ids) < 2:
         raise UserError(f"{ts.file}: leave-one-out needs at least two fitted trials; "
@@ -186,6 +187,7 @@ def particulars_sensitivity(trialset, vary, step_pct=10.0, out_dir=None, free=No
     of the fitted value per +/- step, and the change in units of the nominal std).
     """
     ts = load_trialset(trialset)
+    case = ts.fit_case(case)  # --case, else the file's fit.case (a set with cases needs one)
     if not vary:
         raise UserError("--vary: name at least one particular (e.g. Lpp_m,displacement_t)")
     if not (0 < step_pct < 50):

@@ -109,6 +109,15 @@ class TrialSet:
             raise UserError(f"{self.file}: ship {self.ship!r} has no particular {short_repr(name)}")
         return self.particulars[name].value
 
+    def fit_case(self, case=None):
+        """The case a fit of the set fits: `case`, else the file's fit.case; UserError for a
+        set with cases and neither (one case's ship fits one case's trials)."""
+        case = (self.fit or {}).get("case") if case is None else case
+        if case is None and self.cases:
+            raise UserError(f"{self.file}: the set has cases {sorted(self.cases)}: give --case "
+                            "N (or name the case in the file's fit.case)")
+        return case
+
     def trial(self, trial_id):
         """The trial with id `trial_id`; UserError listing the ids if there is none."""
         for t in self.trials:
@@ -314,14 +323,15 @@ class _Validator:
     def fit_section(self, raw):
         """fit: {free: [names], priors: {name or u0:TRIAL: {mean, std | rel}},
         sigma: {quantity: value in its registry unit}, kinds: [kinds], forward, soft,
-        targets: {FIT_TARGETS key: positive number}}; names are checked against the ship by
+        targets: {FIT_TARGETS key: positive number}, case: the case a fit without --case
+        fits}; names are checked against the ship by
         the fit itself (the loader does not build ships)."""
         raw = self.mapping(raw, "top level", "fit")
         unknown = set(map(str, raw)) - {"free", "priors", "sigma", "kinds", "forward", "soft",
-                                         "targets", "note"}
+                                         "targets", "case", "note"}
         if unknown:
             self.fail("fit", None, f"unknown keys {sorted(unknown)} (free, priors, sigma, kinds, "
-                      "forward, soft, targets, note)")
+                      "forward, soft, targets, case, note)")
         targets = self.mapping(raw.get("targets") or {}, "fit", "targets")
         bad = set(map(str, targets)) - set(FIT_TARGETS)
         if bad:
@@ -383,6 +393,13 @@ class _Validator:
         soft record's quantity is measured in its trial."""
         ids = {t.id: t for t in ts.trials}
         known = ", ".join(ids) or "none"
+        if "case" in fit:  # the case a fit without --case fits: one of the set's cases
+            case = fit["case"]
+            if not ts.cases:
+                self.fail("fit", "case", "the set has no cases")
+            if isinstance(case, bool) or not isinstance(case, int) or case not in ts.cases:
+                self.fail("fit", "case", f"must be one of the set's cases {sorted(ts.cases)}, "
+                          f"got {short_repr(case)}")
         for name in fit.get("priors") or {}:
             if str(name).startswith("u0:") and str(name)[3:] not in ids:
                 self.fail("fit", f"priors.{name}",

@@ -8,6 +8,7 @@ import pytest
 import yaml
 
 from shipident.cli import main
+from shipident.errors import TrialDataError
 from shipident.identification.fitting import fit
 from shipident.ships import load_ship, ship_data, ship_for
 from shipident.synth import synth_trialset, write_synth
@@ -157,3 +158,34 @@ def test_synth_file_keeps_its_ship_and_particulars(capsys, tmp_path):
           if q["quantity"] == "tactical_diameter_m"]
     code, text, _ = run(capsys, "simulate", src, "turn:35", "--set", "N_r=-0.05", "--json")
     assert td[0] == json.loads(text)["metrics"]["tactical_diameter_m"]
+
+
+def test_a_fit_of_a_set_with_cases_needs_a_case(capsys, tmp_path):
+    def no_case(doc):
+        del doc["fit"]["case"]
+    path = _copy(tmp_path, name="herso1", edit=no_case)
+    for argv in (("fit", path), ("study", "loo", path, "--out", tmp_path / "loo")):
+        code, _, err = run(capsys, *argv)
+        assert code == 1, argv
+        assert "--case" in err and "fit.case" in err and len(err.strip().splitlines()) == 1
+    assert load_trialset("herso1").fit["case"] == 1  # the shipped set names its calibration
+    assert load_trialset("herso1").fit_case() == 1
+    assert load_trialset("herso1").fit_case(3) == 3
+
+
+@pytest.mark.parametrize("case, problem", [(9, "must be one of the set's cases"),
+                                           ("one", "must be one of the set's cases"),
+                                           (True, "must be one of the set's cases")])
+def test_fit_case_is_validated(tmp_path, case, problem):
+    def bad(doc):
+        doc["fit"]["case"] = case
+    with pytest.raises(TrialDataError) as info:
+        load_trialset(_copy(tmp_path, name="herso1", edit=bad))
+    assert "field 'case'" in str(info.value) and problem in str(info.value)
+
+
+def test_fit_case_needs_a_set_with_cases(tmp_path):
+    def bad(doc):
+        doc["fit"] = {"case": 1, "free": ["N_r"]}
+    with pytest.raises(TrialDataError, match="the set has no cases"):
+        load_trialset(_copy(tmp_path, edit=bad))

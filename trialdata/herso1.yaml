@@ -354,5 +354,6 @@ fit:
     km, so it accelerates far more slowly than its top speed implies; the model loses 4.6 % and
     5.9 %, as its 20 % more mass and its resistance give (what else the seed's simulator changed
     for case 2 is not in its text).
+  case: 1  # the case-1 calibration: `shipident fit herso1` fits case 1's trials
   free: [C_W_scale, c_lat, gamma_R, k_slip, kT_factor]
   kinds: [simulation]

@@ -54,7 +54,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     only, exclude : collection of str, optional
         Trial ids.
     case : int, optional
-        The ship's case.
+        The ship's case (default the file's fit.case); required for a set with cases.
     kinds : collection of str, optional
         Record kinds to fit (default the file's fit.kinds, else sea_trial).
     start : mapping, optional
@@ -89,6 +89,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     if ship is None:
         check_ship(ts)  # before any work: the file's ship: names a built-in ship
     spec = ts.fit or {}
+    case = ts.fit_case(case)
     free = list(free or spec.get("free") or [])
     if not free:
         raise UserError(f"{ts.file}: no free parameters: give --free or a fit.free list")
