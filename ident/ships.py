@@ -13,10 +13,11 @@ built from the file's particulars (cached per file path and modification time).
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 
-from .errors import TrialDataError, UserError, short_repr
+from .errors import ShipidentWarning, TrialDataError, UserError, short_repr
 from .models.ship import Ship
 from .models.shipdata import ShipData
 from .models.ships import build, known_ships
@@ -27,6 +28,7 @@ __all__ = ["ShipData", "build_ship", "build_ship_from", "check_ship", "is_shippe
 
 _CACHE: dict = {}
 _FILE_CACHE: dict = {}  # (path, mtime_ns, size, case) -> Ship built from a user's file
+_WARNED: dict = {}  # the warnings already shown (under the default filter: each text once a run)
 
 
 def _check_case(name: str, case) -> None:
@@ -127,8 +129,34 @@ def _build(data: ShipData, **options) -> Ship:
 def build_ship_from(ts: TrialSet, case: int | None = None, **options) -> Ship:
     """A freshly built ship from a loaded trial set whose `ship:` names a built-in ship, with
     that file's particulars (a variant file of a sensitivity study, say); those it omits take
-    the built-in ship's values."""
-    return _build(ship_data(ts, case), **options)
+    the built-in ship's values. A particular of the file that the build did not read is
+    named in a ShipidentWarning (`unread_particulars`)."""
+    data = ship_data(ts, case)
+    ship = _build(data, **options)
+    unread = unread_particulars(ts, data)
+    if unread:
+        # warn_explicit at the pseudo-location "shipident", line 0: one line on stderr
+        # (as shipident.compiled's warnings), silenced by filtering ShipidentWarning
+        warnings.warn_explicit(
+            f"{data.where}: particulars {', '.join(unread)} are read by no model of ship "
+            f"{ts.ship!r}: the ship is built as if they were not given", ShipidentWarning,
+            "shipident", 0, registry=_WARNED)
+    return ship
+
+
+def unread_particulars(ts: TrialSet, data: ShipData) -> list:
+    """The particulars a user's file gives that the build of `data` did not read (through
+    `ShipData`), leaving out the file's length unit (the loader converts lengths with it) and
+    those equal to the built-in ship's own value (an unchanged copy changes nothing)."""
+    if not data.origins:  # the shipped file of a built-in ship
+        return []
+    base = load_trialset(ts.ship)
+    base_case = data.case if data.case in base.cases else (min(base.cases) if base.cases
+                                                            else None)
+    own = _values(base, base_case)
+    return [k for k, origin in data.origins.items()
+            if origin == "file" and k not in data.read and k != ts.length_unit
+            and not (k in own and own[k] == data.particulars[k])]
 
 
 def ship_for(ts: TrialSet, case: int | None = None) -> Ship:

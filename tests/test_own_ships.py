@@ -2,13 +2,16 @@
 is, and its particulars are the ones its ship is built with."""
 
 import json
+import subprocess
+import sys
+import warnings
 from pathlib import Path
 
 import pytest
 import yaml
 
 from shipident.cli import main
-from shipident.errors import TrialDataError
+from shipident.errors import ShipidentWarning, TrialDataError
 from shipident.identification.fitting import fit
 from shipident.ships import load_ship, ship_data, ship_for
 from shipident.synth import synth_trialset, write_synth
@@ -17,6 +20,8 @@ from shipident.trials import load_trialset
 pytestmark = pytest.mark.integration
 
 SHIPPED = Path(__file__).resolve().parent.parent / "trialdata"
+#: no model of kvlcc2_l7 reads B_m: a file that scales it is warned (test_unread_particulars...)
+UNREAD_B = pytest.mark.filterwarnings("ignore:.*particulars B_m are read by no model")
 
 
 def run(capsys, *argv):
@@ -48,6 +53,7 @@ def _td(capsys, ship):
     return json.loads(out)["metrics"]["tactical_diameter_m"]
 
 
+@UNREAD_B
 def test_simulate_file_honours_its_particulars(capsys, tmp_path):
     builtin = _td(capsys, "kvlcc2_l7")
     same = _td(capsys, _copy(tmp_path, stem="same"))
@@ -92,6 +98,7 @@ def synth_files(tmp_path_factory):
     return same, scaled
 
 
+@UNREAD_B
 def test_fit_file_honours_its_particulars(synth_files):
     same, scaled = synth_files
     opts = {"free": ["N_r"], "kinds": ["simulation"], "convex_start": False}
@@ -105,6 +112,7 @@ def test_fit_file_honours_its_particulars(synth_files):
     assert abs(other.chi2 - builtin.chi2) > 1e-6
 
 
+@UNREAD_B
 def test_predict_of_a_fit_rebuilds_from_its_file(capsys, synth_files, tmp_path):
     _, scaled = synth_files
     out = tmp_path / "fit"
@@ -120,6 +128,7 @@ def test_predict_of_a_fit_rebuilds_from_its_file(capsys, synth_files, tmp_path):
     assert predicted == pytest.approx(fitted[0], rel=1e-3)
 
 
+@UNREAD_B
 def test_compare_file_honours_its_particulars(capsys, synth_files):
     same, scaled = synth_files
     code, a, _ = run(capsys, "compare", same, "--json")
@@ -142,6 +151,7 @@ def test_trials_show_refuses_an_unknown_ship(capsys, tmp_path):
         assert "kvlcc2_l7" in lines[0]  # names the known ships
 
 
+@UNREAD_B
 def test_synth_file_keeps_its_ship_and_particulars(capsys, tmp_path):
     src = _copy(tmp_path, scale=1.2)
     out = tmp_path / "twin.yaml"
@@ -189,3 +199,27 @@ def test_fit_case_needs_a_set_with_cases(tmp_path):
         doc["fit"] = {"case": 1, "free": ["N_r"]}
     with pytest.raises(TrialDataError, match="the set has no cases"):
         load_trialset(_copy(tmp_path, edit=bad))
+
+
+def test_unread_particulars_are_named_in_a_warning(capsys, tmp_path):
+    def extra(doc):
+        doc["particulars"]["bilge_keel_m"] = {"value": 0.1, "assumed": "a test"}
+    path = _copy(tmp_path, scale=1.2, edit=extra)
+    with pytest.warns(ShipidentWarning) as record:
+        ship_for(load_trialset(path))
+    messages = [str(w.message) for w in record]
+    assert len(messages) == 1
+    assert str(path) in messages[0] and "B_m, bilge_keel_m" in messages[0]
+    assert "Lpp_m" not in messages[0]  # read by the builder
+    # an unchanged copy (its B_m and Cb are the built-in ship's) is not warned about
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ship_for(load_trialset(_copy(tmp_path, stem="unchanged")))
+    # on the command line: one line on stderr, and the command goes on
+    cli = _copy(tmp_path, scale=1.1, edit=extra, stem="cli")
+    proc = subprocess.run([sys.executable, "-m", "shipident", "simulate", str(cli), "turn:35"],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1, proc.stderr
+    assert "ShipidentWarning" in lines[0] and "B_m, bilge_keel_m" in lines[0]
