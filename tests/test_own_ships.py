@@ -223,3 +223,32 @@ def test_unread_particulars_are_named_in_a_warning(capsys, tmp_path):
     lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1, proc.stderr
     assert "ShipidentWarning" in lines[0] and "B_m, bilge_keel_m" in lines[0]
+
+
+def test_the_documented_unread_particulars_are_the_builders(tmp_path):
+    """docs/trial-files.md lists, per ship, the particulars of its shipped file no model reads;
+    a copy changing every one of them is warned about exactly those."""
+    from shipident.models.ships import build
+    text = (SHIPPED.parent / "docs" / "trial-files.md").read_text(encoding="utf-8")
+    for name in ("kvlcc2_l7", "roro1", "catamaran", "herso1"):
+        data = ship_data(name, 1 if name == "herso1" else None)
+        build(data)
+        unread = sorted(set(data.particulars) - data.read)
+        row = next(ln for ln in text.splitlines() if ln.startswith(f"| `{name}`"))
+        assert all(f"`{k}`" in row for k in unread), (name, unread, row)
+        assert row.count("`") // 2 - row.split("|")[1].count("`") // 2 == len(unread), row
+
+
+@UNREAD_B
+def test_predict_refuses_a_fit_whose_file_is_gone(capsys, tmp_path):
+    doc = synth_trialset("kvlcc2_l7", ["turn:35"], quantities=["tactical_diameter_m"])
+    for key in ("Lpp_m", "B_m"):
+        doc["particulars"][key]["value"] *= 1.2
+    path = Path(write_synth(doc, str(tmp_path / "gone.yaml")))
+    out = tmp_path / "fit"
+    code, _, err = run(capsys, "fit", path, "--free", "N_r", "--kinds", "simulation",
+                       "--out", out, "--json")
+    assert code == 0, err
+    path.unlink()
+    code, _, err = run(capsys, "predict", out, "turn:35")
+    assert code == 1 and "gone.yaml" in err and "is gone" in err
