@@ -93,7 +93,8 @@ def synth(ship: str | Path, manoeuvres: Sequence[str], overrides: Mapping[str, f
     Parameters
     ----------
     ship : str or Path
-        A built-in ship's name (the file keeps its particulars).
+        A built-in ship's name or a trial file's path (the document keeps that file's
+        ``ship:``, particulars, cases and sources; the ship is built from its particulars).
     manoeuvres : sequence of str
         Manoeuvre specs, one trial each.
     overrides : mapping, optional
