@@ -252,3 +252,16 @@ def test_predict_refuses_a_fit_whose_file_is_gone(capsys, tmp_path):
     path.unlink()
     code, _, err = run(capsys, "predict", out, "turn:35")
     assert code == 1 and "gone.yaml" in err and "is gone" in err
+
+
+@UNREAD_B
+def test_study_file_honours_its_particulars(synth_files, tmp_path):
+    from shipident.studies import particulars_sensitivity
+    same, scaled = synth_files
+    opts = {"free": ["N_r"], "kinds": ["simulation"]}
+    a = particulars_sensitivity(str(same), ["Lpp_m"], 5.0, str(tmp_path / "a"), **opts)
+    b = particulars_sensitivity(str(scaled), ["Lpp_m"], 5.0, str(tmp_path / "b"), **opts)
+    nominal = [r["runs"][0]["parameters"]["N_r"]["value"] for r in (a, b)]
+    assert nominal[0] != nominal[1]
+    direct = fit(str(scaled), **opts).parameters["N_r"].value
+    assert nominal[1] == direct  # the study's nominal fit is the fit of the file
