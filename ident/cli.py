@@ -22,7 +22,15 @@ from .jsonio import dump
 from .outputs import check_output_dir, check_output_file, new_fit_id
 from .predict import FittedModel, load_fit, predictor_for
 from .report import write_fit_dir, write_report
-from .ships import known_ships, load_ship
+from .ships import (
+    check_ship,
+    known_ships,
+    load_ship,
+    looks_like_file,
+    ship_data,
+    ship_for,
+    ship_from,
+)
 from .simulation import simulate
 from .studies import leave_one_out, particulars_sensitivity, write_study
 from .synth import synth_trialset, write_synth
@@ -74,6 +82,7 @@ def _fmt(x, digits=6):
 
 def cmd_trials_show(args):
     ts = load_trialset(args.name)
+    check_ship(ts)  # a file whose ship: names no built-in ship is refused here, not at fit
     records = ts.records()
     if args.json:
         emit_json(records)
@@ -199,11 +208,24 @@ def cmd_ships(args):
 
 
 def cmd_params(args):
-    ship = load_ship(args.ship, case=args.case)
+    ship = ship_from(args.ship, args.case)
     records = ship.params.to_records()
+    origins = {}
+    if looks_like_file(args.ship):  # which particulars the file gave, which the built-in ship
+        data = ship_data(load_trialset(args.ship), args.case)
+        origins = {k: {"value": data.particulars[k], "origin": o} for k, o in data.origins.items()}
     if args.json:
-        emit_json({"ship": ship.name, "case": ship.case, "parameters": records})
+        out = {"ship": ship.name, "case": ship.case, "parameters": records}
+        if origins:
+            out["file"] = args.ship
+            out["particulars"] = origins
+        emit_json(out)
         return 0
+    if origins:
+        for origin, label in (("file", f"from {args.ship}"),
+                              ("built-in", f"from the built-in ship {ship.name}")):
+            names = [k for k, v in origins.items() if v["origin"] == origin]
+            print(f"particulars {label}: {', '.join(names) if names else 'none'}")
     rows = [{**r, "value": _fmt(r["value"]), "lo": _fmt(r["lo"]), "hi": _fmt(r["hi"])}
             for r in records]
     _table(rows, ["name", "unit", "value", "lo", "hi", "source"])
@@ -424,6 +446,7 @@ def cmd_synth(args):
 def cmd_compare(args):
 
     ts = load_trialset(args.trialset)
+    check_ship(ts)
     predictor = None
     if args.fit:
         predictor = predictor_for(load_fit(args.fit), ts, samples=args.samples)
@@ -431,7 +454,7 @@ def cmd_compare(args):
 
     def ship_for_case(case):
         if case not in ships:
-            ships[case] = load_ship(ts.ship, case=case)
+            ships[case] = ship_for(ts, case)
         return ships[case]
 
     records, failed = compare_trialset(ts, ship_for_case, predictor)

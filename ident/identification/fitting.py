@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import ManoeuvreError, SolveError, UserError
 from ..models.ship import Ship
 from ..outputs import new_fit_id
-from ..ships import load_ship
+from ..ships import check_ship, ship_for
 from ..shooting import prepare_trial
 from ..trials import TrialSet, load_trialset
 from .analysis import analyse
@@ -54,7 +54,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     only, exclude : collection of str, optional
         Trial ids.
     case : int, optional
-        The ship's case.
+        The ship's case (default the file's fit.case); required for a set with cases.
     kinds : collection of str, optional
         Record kinds to fit (default the file's fit.kinds, else sea_trial).
     start : mapping, optional
@@ -86,7 +86,10 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         holds the solver record).
     """
     ts = trialset if isinstance(trialset, TrialSet) else load_trialset(trialset)
+    if ship is None:
+        check_ship(ts)  # before any work: the file's ship: names a built-in ship
     spec = ts.fit or {}
+    case = ts.fit_case(case)
     free = list(free or spec.get("free") or [])
     if not free:
         raise UserError(f"{ts.file}: no free parameters: give --free or a fit.free list")
@@ -99,7 +102,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     polish = (polish or polish_solver.DEFAULTS).validate()
     trials, data, skipped = fit_selection(ts, case, only, exclude, kinds, forward)
     forward = forward_ids(spec, forward)
-    ship = ship or load_ship(ts.ship, case=case)
+    ship = ship or ship_for(ts, case)
     param_priors = {k: v for k, v in (spec.get("priors") or {}).items()
                     if not str(k).startswith("u0:")}
     priors = priors_for(ship, free, param_priors)
