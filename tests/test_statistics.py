@@ -166,7 +166,8 @@ def test_the_parameter_prior_is_in_the_objective(pulled, monkeypatch):
     """Prior off: N_r is the truth (0.1 %, the transcription's discretisation). Prior weight
     1e6: N_r is the prior mean to within 1e-3 prior std (linearised: z = z_t B^2/(B^2 + w),
     B^2 = J_d^T J_d about 11 here). Prior weight 10: the solution is stationary for data + prior,
-    J_d^T r_d + w z = 0 (solver tolerance: 1e-6 of either term), and the covariance and
+    J_d^T r_d + w z = 0 (IPOPT gets it to 1e-12 of either term; 1e-6 is the
+    margin), and the covariance and
     effective dof are the closed forms of the reduced Jacobian's data block with the prior's
     share w."""
     path, truth, mean = pulled
