@@ -165,11 +165,10 @@ def fit_and_capture(monkeypatch, path, weight):
 def test_the_parameter_prior_is_in_the_objective(pulled, monkeypatch):
     """Prior off: N_r is the truth (0.1 %, the transcription's discretisation). Prior weight
     1e6: N_r is the prior mean to within 1e-3 prior std (linearised: z = z_t B^2/(B^2 + w),
-    B^2 = J_d^T J_d about 11 here). Prior weight 10: the solution is stationary for data + prior,
-    J_d^T r_d + w z = 0 (IPOPT gets it to 1e-12 of either term; 1e-6 is the
-    margin), and the covariance and
-    effective dof are the closed forms of the reduced Jacobian's data block with the prior's
-    share w."""
+    B^2 = J_d^T J_d about 11 here). Prior weight 10: the solution is stationary for data and
+    prior, J_d^T r_d + w z = 0 (IPOPT gets it to 1e-12 of either term; 1e-6 is the margin),
+    and the covariance and effective dof are the closed forms of the reduced Jacobian's data
+    block with the prior's share w."""
     path, truth, mean = pulled
     free_fit, _, _ = fit_and_capture(monkeypatch, path, 0.0)
     assert free_fit.values()["N_r"] == pytest.approx(truth, rel=1e-3)
@@ -233,7 +232,7 @@ def test_predictive_std_uses_the_correlations(monkeypatch):
 # -- two-sided coverage of real fits ------------------------------------------------------------
 def test_one_sigma_coverage_of_real_fits_is_68_percent_on_both_sides(kvlcc2_l7):
     """KVLCC2 L7 twin, N_r free (prior off), turn:35 tactical diameter and advance with
-    Gaussian noise of 0.2 m, 200 seeds (about 30 s): the number of seeds whose truth lies
+    Gaussian noise of 0.2 m, 200 seeds (20-30 s): the number of seeds whose truth lies
     within the fitted 1 sigma is Binomial(200, 0.683) if the std is right. The band 119-153
     holds it with probability 0.992; a std sqrt(2) too large (coverage 0.843) falls in with
     probability 0.003, one sqrt(2) too small (0.520) with 0.020. With these seeds: 138 inside
