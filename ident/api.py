@@ -163,6 +163,15 @@ def fit(trialset: str | Path | TrialSet, free: Sequence[str] | None = None,
 def load_fit(fit_dir: str | Path) -> FitResult:
     """The fit saved in a directory (DIR/fit.json) or a fit.json file.
 
+    Parameters
+    ----------
+    fit_dir : str or Path
+        A fit directory (``shipident fit ... --out DIR``) or the path of its fit.json.
+
+    Returns
+    -------
+    FitResult
+
     Raises
     ------
     UserError

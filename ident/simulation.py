@@ -14,9 +14,13 @@ events are experimental (casadi issues 3682, 4393) and the same RK4 step is what
 multiple-shooting fit transcribes: prediction and fit then agree to round-off.
 """
 
+from __future__ import annotations
+
 import math
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -30,6 +34,9 @@ from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
 from .models.shallow_water import shallow_water_validity
 from .plots import plot_simulation
 from .ships import ship_from
+
+if TYPE_CHECKING:  # annotations only: matplotlib is imported where a figure is drawn
+    from matplotlib.figure import Figure
 
 #: units of the trajectory's columns (SimulationResult.to_pandas)
 COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
@@ -171,8 +178,15 @@ class SimulationResult:
     def __iter__(self):  # unpacks like a tuple: metrics, trajectory = simulate(...)
         return iter((self.metrics, self.trajectory))
 
-    def to_json(self):
-        """The contract's `shipident simulate --json` record."""
+    def to_json(self) -> dict:
+        """The contract's `shipident simulate --json` record.
+
+        Returns
+        -------
+        dict
+            ship, case, manoeuvre, conditions, steady_approach, L_m (m), u0_m_s (m/s), rps
+            (1/s), metrics (registry names and units), events (name, t_s, phase), notes.
+        """
         return {"ship": self.ship, "case": self.case, "manoeuvre": self.spec.text,
                 "conditions": conditions_to_json(self.conditions),
                 "steady_approach": self.steady_approach, "L_m": self.L,
@@ -181,14 +195,20 @@ class SimulationResult:
                 "notes": self.notes}
 
     def to_pandas(self) -> pd.DataFrame:
-        """The trajectory as a DataFrame, one row per step plus one per event; the unit of
-        each column is in ``frame.attrs["units"]`` (SI: m, s, rad, m/s, rad/s; plant states
-        as their models define them)."""
+        """The trajectory as a DataFrame.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per step plus one per event; the unit of each column is in
+            ``frame.attrs["units"]`` (SI: m, s, rad, m/s, rad/s; plant states as their models
+            define them).
+        """
         frame = self.trajectory.copy()
         frame.attrs["units"] = {c: COLUMN_UNITS.get(c, "") for c in frame.columns}
         return frame
 
-    def plot(self, path=None):
+    def plot(self, path: str | os.PathLike | None = None) -> Figure:
         """Track and time histories; saved to `path` (PNG) if given.
 
         Parameters

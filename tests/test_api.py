@@ -99,3 +99,24 @@ def test_unknown_keywords_are_user_errors(ship, twin, fitted):
         shipident.fit(path, free=FREE, onlyy=["turn_35_1"])
     with pytest.raises(UserError, match="knots"):
         fitted.predict("turn:25", knots=12)
+
+
+def test_the_public_api_is_typed_and_documented():
+    """Every public function of `shipident` and every public method of its result objects has
+    a return annotation and a docstring naming its Parameters or Returns (NumPy style)."""
+    import inspect
+
+    missing = []
+    targets = [getattr(shipident, n) for n in ("load_ship", "simulate", "synth", "fit",
+                                                 "load_fit")]
+    for cls in (shipident.SimulationResult, FitResult):
+        targets += [m for n, m in vars(cls).items() if callable(m) and not n.startswith("_")
+                    and n in ("to_pandas", "plot", "save", "predict", "to_json")]
+    for f in targets:
+        sig = inspect.signature(f)
+        doc = inspect.getdoc(f) or ""
+        if sig.return_annotation is inspect.Signature.empty:
+            missing.append(f"{f.__qualname__}: no return annotation")
+        if "Returns" not in doc and "Parameters" not in doc:
+            missing.append(f"{f.__qualname__}: no Parameters/Returns in its docstring")
+    assert not missing, "\n".join(missing)

@@ -7,6 +7,7 @@ import os
 import platform
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -18,6 +19,9 @@ from ..fitdir import locked, write_fit_record
 from ..outputs import new_fit_id, save_figure
 from ..predict import FittedModel, Prediction
 from .solvers.report import SolverReport
+
+if TYPE_CHECKING:  # annotations only: matplotlib is imported where a figure is drawn
+    from matplotlib.figure import Figure
 
 
 def versions() -> dict:
@@ -119,10 +123,21 @@ class FitResult:
     def __iter__(self):  # values, std = fit(...)
         return iter((self.values(), self.std()))
 
-    def to_pandas(self, what: str = "parameters"):
-        """The parameters (one row per free parameter: name, value, std, unit, bounds,
-        at_bound, prior_mean, prior_std; units in ``frame.attrs["units"]``) or, with
-        what="residuals", the residuals (one row per data point) as a DataFrame."""
+    def to_pandas(self, what: str = "parameters") -> pd.DataFrame:
+        """The fitted parameters or the residuals as a DataFrame.
+
+        Parameters
+        ----------
+        what : {"parameters", "residuals"}
+            Which table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            parameters: one row per free parameter (name, value, std, unit, bounds, at_bound,
+            prior_mean, prior_std; units in ``frame.attrs["units"]``); residuals: one row per
+            data point (trial, quantity, index, measured, fitted, sigma, z).
+        """
         if what == "residuals":
             return pd.DataFrame(self.residuals)
         if what != "parameters":
@@ -136,7 +151,7 @@ class FitResult:
         frame.attrs["units"] = {n: p.unit for n, p in self.parameters.items()}
         return frame
 
-    def plot(self, path: str | os.PathLike | None = None):
+    def plot(self, path: str | os.PathLike | None = None) -> Figure:
         """The whitened residual z = (measured - fitted) / sigma of every fitted value.
 
         Parameters
@@ -198,7 +213,13 @@ class FitResult:
         return Prediction.of(model, spec, conditions, overrides, samples)
 
     def to_json(self) -> dict:
-        """The contract's fit.json record."""
+        """The contract's fit.json record.
+
+        Returns
+        -------
+        dict
+            The fields docs/cli.md lists for DIR/fit.json (values in the parameters' units).
+        """
         solver = self.solver.to_dict()
         solver["success"] = self.success
         return {
@@ -221,7 +242,18 @@ class FitResult:
         and renamed into place); its path. The report is the reporting layer's (`shipident
         report DIR`). The previous fit's report and figures in DIR are removed and its studies
         set aside first (`shipident.fitdir.write_fit_record`), so DIR never mixes two fits; a
-        result without a fit_id (a record written before it) is given one."""
+        result without a fit_id (a record written before it) is given one.
+
+        Parameters
+        ----------
+        out_dir : str or PathLike
+            The fit directory (created if absent, never its parents).
+
+        Returns
+        -------
+        str
+            The path of fit.json.
+        """
         if not self.fit_id:
             self.fit_id = new_fit_id()
         os.makedirs(out_dir, exist_ok=True)
