@@ -84,11 +84,12 @@ def imo_limits(L, V):
     }
 
 
-def _row(criterion, spec, value, unit, limit, rule, prefix, applies):
+def _row(criterion, spec, metric, value, unit, limit, rule, prefix, applies):
     value, limit = float(value), float(limit)
-    return {"criterion": criterion, "spec": spec, "value": value, "unit": unit,
-            "limit": limit, "margin": limit - value, "passed": bool(value <= limit),
-            "note": prefix + rule, "rule": rule, "applies": applies}
+    return {"criterion": criterion, "spec": spec, "metric": metric, "value": value,
+            "unit": unit, "limit": limit, "margin": limit - value,
+            "passed": bool(value <= limit), "note": prefix + rule, "rule": rule,
+            "applies": applies}
 
 
 def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False, max_rudder_deg=35.0):
@@ -97,9 +98,10 @@ def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False, max_rudder_deg=3
     `L` ship length (m), `V` test speed (m/s), `metrics_by_spec` {spec text: metrics dict as
     `shipident.manoeuvres.compute_metrics` returns it}. Returns one row per criterion and spec,
     in the order of `metrics_by_spec`:
-    {criterion, spec, value, unit, limit, margin (= limit - value, in `unit`), passed
-    (value <= limit, so a value exactly at the limit passes with margin 0), note, rule (the
-    note without the not-applicable prefix: the criterion's own text), applies}.
+    {criterion, spec, metric (the metric's name, with the 0-based element of a list metric in
+    brackets: ``overshoot_deg[1]``), value, unit, limit, margin (= limit - value, in `unit`),
+    passed (value <= limit, so a value exactly at the limit passes with margin 0), note, rule
+    (the note without the not-applicable prefix: the criterion's own text), applies}.
 
     Which specs feed which criterion:
       advance, tactical_diameter   every `turn:DELTA` with |DELTA| >= min(35, max_rudder_deg)
@@ -120,8 +122,9 @@ def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False, max_rudder_deg=3
     prefix = "" if app["applies"] else f"not applicable ({app['reason']}); "
     rows = []
 
-    def add(criterion, spec, value, unit, limit, note):
-        rows.append(_row(criterion, spec, value, unit, limit, note, prefix, app["applies"]))
+    def add(criterion, spec, metric, value, unit, limit, note):
+        rows.append(_row(criterion, spec, metric, value, unit, limit, note, prefix,
+                         app["applies"]))
 
     for text, metrics in metrics_by_spec.items():
         spec = parse_spec(text)
@@ -131,33 +134,33 @@ def imo_criteria(L, V, metrics_by_spec, high_speed_craft=False, max_rudder_deg=3
             rudder = (f"{side} turn at {abs(spec.delta_deg):g} deg steering angle "
                       f"(35 deg or max rudder required)")
             if "advance_m" in metrics:
-                add("advance", text, metrics["advance_m"], "m", lim["advance_m"],
+                add("advance", text, "advance_m", metrics["advance_m"], "m", lim["advance_m"],
                     f"advance <= 4.5 L = {lim['advance_m']:g} m; {rudder}")
             if "tactical_diameter_m" in metrics:
-                add("tactical_diameter", text, metrics["tactical_diameter_m"], "m",
-                    lim["tactical_diameter_m"],
+                add("tactical_diameter", text, "tactical_diameter_m",
+                    metrics["tactical_diameter_m"], "m", lim["tactical_diameter_m"],
                     f"tactical diameter <= 5 L = {lim['tactical_diameter_m']:g} m; {rudder}")
         elif spec.kind == "zigzag" and spec.delta_deg == 10.0 and spec.psi_deg == 10.0:
             if "initial_turning_track_m" in metrics:
-                add("initial_turning", text, metrics["initial_turning_track_m"], "m",
-                    lim["initial_turning_track_m"],
+                add("initial_turning", text, "initial_turning_track_m",
+                    metrics["initial_turning_track_m"], "m", lim["initial_turning_track_m"],
                     f"track <= 2.5 L = {lim['initial_turning_track_m']:g} m by 10 deg heading "
                     f"change with 10 deg rudder")
             overs = metrics.get("overshoot_deg") or []
             lv = lim["L_over_V_s"]
             if len(overs) >= 1:
-                add("overshoot_10_first", text, overs[0], "deg", lim["overshoot_10_first_deg"],
-                    f"10/10 first overshoot, L/V = {lv:.4g} s")
+                add("overshoot_10_first", text, "overshoot_deg[0]", overs[0], "deg",
+                    lim["overshoot_10_first_deg"], f"10/10 first overshoot, L/V = {lv:.4g} s")
             if len(overs) >= 2:
-                add("overshoot_10_second", text, overs[1], "deg",
+                add("overshoot_10_second", text, "overshoot_deg[1]", overs[1], "deg",
                     lim["overshoot_10_second_deg"], f"10/10 second overshoot, L/V = {lv:.4g} s")
         elif spec.kind == "zigzag" and spec.delta_deg == 20.0 and spec.psi_deg == 20.0:
             overs = metrics.get("overshoot_deg") or []
             if overs:
-                add("overshoot_20_first", text, overs[0], "deg", lim["overshoot_20_first_deg"],
-                    "20/20 first overshoot <= 25 deg")
+                add("overshoot_20_first", text, "overshoot_deg[0]", overs[0], "deg",
+                    lim["overshoot_20_first_deg"], "20/20 first overshoot <= 25 deg")
         elif spec.kind == "crashstop" and "track_reach_m" in metrics:
-            add("stopping_track_reach", text, metrics["track_reach_m"], "m",
+            add("stopping_track_reach", text, "track_reach_m", metrics["track_reach_m"], "m",
                 lim["stopping_track_reach_m"],
                 f"full-astern track reach <= 15 L = {lim['stopping_track_reach_m']:g} m; the "
                 f"Administration may allow more for large-displacement ships, never more than "

@@ -23,7 +23,7 @@ from .fitdir import LOO_FILE, PARTICULARS_FILE
 from .identification.verification import sign_changes
 from .imo import applicability, imo_criteria
 from .predict import FittedModel
-from .simulation import SimulationResult, simulate
+from .simulation import SimulationResult
 from .studies import read_studies
 from .trials import Trial, TrialSet, load_trialset
 
@@ -363,21 +363,45 @@ def _imo(model, data):
     """The standard's manoeuvres with the fitted model at the service speed, checked; each
     outside the fitted trials' speeds or steering angles noted in data.outside."""
     ship = model.ship
-    fitted_ship = model._ship(model.values)
     imo = ImoData(applicability(ship.L, high_speed_craft=False), ship.U_service)
     metrics_by = {}
     delta = min(35.0, math.degrees(ship.delta_max))
+    bands_by = {}
     for spec in (s.format(delta=delta) for s in IMO_SPECS):
         try:
-            result = simulate(fitted_ship, spec)  # nominal values only
+            bands, result = model.bands(spec)
         except ShipidentError as exc:
             text = str(exc)  # most name the manoeuvre already
             imo.notes.append(text if text.startswith(spec) else f"{spec}: {text}")
             continue
-        metrics_by[spec] = result.metrics
+        metrics_by[spec], bands_by[spec] = result.metrics, bands
         _check_range(data, f"IMO {spec}", result)
     try:
         imo.rows = imo_criteria(ship.L, ship.U_service, metrics_by, max_rudder_deg=delta)
     except ShipidentError as exc:  # a UserError among them: no length or speed to check with
         imo.notes.append(str(exc))
+    for row in imo.rows:
+        row.update(imo_band(bands_by[row["spec"]], row))
     return imo
+
+
+def imo_band(bands, row) -> dict:
+    """The prediction bands of an IMO row's metric: std (the total), std_parameters,
+    std_model (None where not known), and p_within, the probability that the ship meets the
+    limit (value <= limit) under the Gaussian total band: Phi((limit - value) / std), None
+    without a positive std."""
+    name, _, index = row["metric"].partition("[")
+    band = bands.get(name) or {}
+
+    def part(key):
+        x = band.get(key)
+        if isinstance(x, list):
+            k = int(index.rstrip("]")) if index else 0
+            x = x[k] if k < len(x) else None
+        return None if x is None or not math.isfinite(x) else float(x)
+
+    out = {key: part(key) for key in ("std", "std_parameters", "std_model")}
+    sd = out["std"]
+    out["p_within"] = (0.5 * math.erfc(-row["margin"] / (sd * math.sqrt(2.0)))
+                       if sd and sd > 0 else None)
+    return out

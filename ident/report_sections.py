@@ -193,19 +193,31 @@ def _imo(imo):
                       "does not apply (beyond the limit)")
         else:
             result = "passed" if r["passed"] else "FAILED"
+        p_within = r.get("p_within")
         rows.append({"criterion": esc(r["criterion"]), "spec": esc(r["spec"]),
                      "value": num(r["value"]), "limit": num(r["limit"]), "unit": esc(r["unit"]),
-                     "margin (limit - value)": num(r["margin"]), "result": result,
-                     "rule": esc(r.get("rule", r.get("note", "")))})
+                     "margin (limit - value)": num(r["margin"]),
+                     "total band (±1σ)": band(r["value"], r.get("std"), "not computed"),
+                     "parameters' band (±1σ)": band(r["value"], r.get("std_parameters"),
+                                                    "not computed"),
+                     "P(value ≤ limit)": ("" if p_within is None
+                                          else f"{100 * p_within:.0f} %"),
+                     "result": result, "rule": esc(r.get("rule", r.get("note", "")))})
     classes = ["bad" if row["result"] == "FAILED" else "" for row in rows]
     if app.get("applies"):
         head = f"<p>The standard applies: {esc(app.get('reason'))}.</p>"
     else:
         head = (f"<p class='bad'>The standard does not apply to this ship: "
                 f"{esc(app.get('reason'))}. The criteria are computed for information only.</p>")
-    return (head + f"<p>Test speed: the ship's service speed {imo.speed:.3g} m/s.</p>"
-            + table(rows, ["criterion", "spec", "value", "limit", "unit",
-                           "margin (limit - value)", "result", "rule"], classes)
+    head += (f"<p>Test speed: the ship's service speed {imo.speed:.3g} m/s. Each value is "
+             "the fitted model's prediction with its two bands (the parameters' uncertainty, "
+             "and the total with the model error); P(value ≤ limit) is the probability that "
+             "the ship meets the limit under the total band, taken as Gaussian. The result "
+             "column judges the predicted value alone.</p>")
+    return (head
+            + table(rows, ["criterion", "spec", "value", "total band (±1σ)",
+                           "parameters' band (±1σ)", "limit", "unit", "margin (limit - value)",
+                           "P(value ≤ limit)", "result", "rule"], classes)
             + "".join(f"<p class='bad'>{esc(n)}</p>" for n in imo.notes))
 
 

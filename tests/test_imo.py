@@ -175,3 +175,21 @@ def test_a_ship_whose_rudder_stops_short_of_35_deg_is_assessed_at_its_limit():
     assessed = imo_criteria(60.0, 10.0, metrics, max_rudder_deg=30.0)
     assert {r["criterion"] for r in assessed} == {"advance", "tactical_diameter"}
     assert imo_criteria(60.0, 10.0, metrics) == []
+
+
+def test_imo_band_takes_the_rows_element_and_its_gaussian_chance():
+    """imo_band picks a list metric's element by the row's index, and P(value <= limit) is
+    Phi(margin / std): 84.13 % one std inside the limit, 15.87 % one std beyond it, None
+    without a std."""
+    from shipident.report_data import imo_band
+
+    bands = {"overshoot_deg": {"value": [8.0, 12.0], "std": [1.0, 2.0],
+                               "std_parameters": [0.5, 1.0], "std_model": [None, 1.5]}}
+    inside = imo_band(bands, {"metric": "overshoot_deg[1]", "margin": 2.0})
+    assert inside["std"] == 2.0 and inside["std_parameters"] == 1.0
+    assert inside["std_model"] == 1.5
+    assert inside["p_within"] == pytest.approx(0.841344746, abs=1e-9)
+    beyond = imo_band(bands, {"metric": "overshoot_deg[0]", "margin": -1.0})
+    assert beyond["std_model"] is None
+    assert beyond["p_within"] == pytest.approx(0.158655254, abs=1e-9)
+    assert imo_band({}, {"metric": "advance_m", "margin": 1.0})["p_within"] is None

@@ -168,9 +168,10 @@ def test_report_renders_a_record_and_its_data_without_simulating(prepared, tmp_p
     def forbidden(*args, **kwargs):
         raise AssertionError("the report simulated")
 
-    for module in (shipident.simulation, shipident.predict, shipident.report_data):
+    for module in (shipident.simulation, shipident.predict):
         monkeypatch.setattr(module, "simulate", forbidden)
-    monkeypatch.setattr(shipident.predict.FittedModel, "predict", forbidden)
+    for method in ("predict", "bands"):
+        monkeypatch.setattr(shipident.predict.FittedModel, method, forbidden)
     monkeypatch.setattr(shipident.report_data, "prepare_report", forbidden)
     page = Path(write_report(rec, str(tmp_path), data)).read_text(encoding="utf-8")
     for section in ("Summary", "Trials versus fit", "Parameters", "Correlation",
@@ -626,3 +627,22 @@ def test_a_prediction_outside_the_fitted_speeds_or_angles_is_named():
         "c: steering angle 10 deg outside the fitted trials' 20 to 35 deg",
         "d: speed 4 m/s outside the fitted trials' 5 to 6 m/s",
         "d: steering angle 0 deg outside the fitted trials' 20 to 35 deg"]
+
+
+def test_imo_rows_carry_both_bands_and_the_chance_of_meeting_the_limit(prepared,
+                                                                      small_trial_figures):
+    """Every IMO row of a real fit is a prediction with its two bands: the total no narrower
+    than the parameters' part, the probability of meeting the limit Phi(margin / total std)
+    and on the side of 50 % the margin's sign says; the table shows them."""
+    import math
+
+    rec, data = prepared
+    assert data.imo.rows
+    for r in data.imo.rows:
+        assert r["std_parameters"] is not None and r["std"] >= r["std_parameters"] > 0, r
+        expected = 0.5 * math.erfc(-r["margin"] / (r["std"] * math.sqrt(2)))
+        assert r["p_within"] == pytest.approx(expected, rel=1e-12)
+        assert (r["p_within"] > 0.5) == (r["margin"] > 0)
+    section = _section(_render(rec, data)[0], "IMO MSC.137(76)")
+    assert "total band (±1σ)" in section and "P(value ≤ limit)" in section
+    assert "not computed" not in _cells(section)
