@@ -75,7 +75,7 @@ def render_report(rec: dict, data: ReportData) -> tuple[str, dict[str, bytes]]:
         sections.append(("Correlation", embed(correlation_figure(corr, free), "correlation.png")))
     sections.append(("Identifiability", _identifiability(rec)))
     sections.extend(run_sections(rec, data, embed))
-    sections.extend(study_sections(data, embed))
+    sections.extend(study_sections(data, embed, rec))
     sections.append(("Provenance", _provenance(rec)))
     return _page(rec, sections), figures
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from .compare import CHANGE_SCORED, CHANGE_SIGNIFICANT, CHANGE_TOLERANCE, case_changes
 from .conditions import conditions_to_json
 from .errors import ShipidentError, UserError
-from .fitdir import LOO_FILE, PARTICULARS_FILE
+from .fitdir import BOOTSTRAP_FILE, LOO_FILE, PARTICULARS_FILE
 from .identification.verification import sign_changes
 from .imo import applicability, imo_criteria
 from .predict import FittedModel
@@ -179,6 +179,7 @@ class ReportData:
     outside: list[str] = field(default_factory=list)
     loo: dict | None = None
     particulars: dict | None = None
+    bootstrap: dict | None = None
 
 
 def prepare_report(rec: dict, trialset: TrialSet | str | os.PathLike | None = None,
@@ -207,7 +208,8 @@ def prepare_report(rec: dict, trialset: TrialSet | str | os.PathLike | None = No
         studies = read_studies(os.fspath(studies), rec.get("fit_id"))
     studies = studies or {}
     data = ReportData(sign_changes=sign_changes(rec.get("verification")),
-                      loo=studies.get(LOO_FILE), particulars=studies.get(PARTICULARS_FILE))
+                      loo=studies.get(LOO_FILE), particulars=studies.get(PARTICULARS_FILE),
+                      bootstrap=studies.get(BOOTSTRAP_FILE))
     ts = trialset
     if not isinstance(ts, TrialSet):
         source = ts or rec.get("trialset_file") or rec.get("trialset")

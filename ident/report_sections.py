@@ -221,17 +221,20 @@ def _imo(imo):
             + "".join(f"<p class='bad'>{esc(n)}</p>" for n in imo.notes))
 
 
-def study_sections(data: ReportData,
-                   embed: Callable[[object, str], str] | None = None) -> list[tuple[str, str]]:
+def study_sections(data: ReportData, embed: Callable[[object, str], str] | None = None,
+                   fit_rec: dict | None = None) -> list[tuple[str, str]]:
     """(title, HTML) of the studies of the fit directory (`shipident study`): leave-one-out
-    (with the figure of its z, through `embed` as in `run_sections`) and particulars
-    sensitivity; a study not run, or unreadable, says so in its section."""
+    (with the figure of its z, through `embed` as in `run_sections`), particulars
+    sensitivity and the bootstrap (its spread beside the fit record `fit_rec`'s std); a
+    study not run, or unreadable, says so in its section."""
     out = []
     for title, rec, command, render in (
             ("Leave-one-trial-out", data.loo, "shipident study loo",
              lambda r: _loo_section(r, embed)),
             ("Sensitivity to assumed particulars", data.particulars,
-             "shipident study particulars", _particulars_section)):
+             "shipident study particulars", _particulars_section),
+            ("Bootstrap", data.bootstrap, "shipident study bootstrap",
+             lambda r: _bootstrap_section(r, fit_rec or {}))):
         if rec is None:
             text = f"<p>Not run (<code>{command}</code>).</p>"
         elif "error" in rec:
@@ -317,4 +320,43 @@ def _particulars_section(par):
                for c in par["changes"]]
     text += table(rows, ["particular", "parameter", "nominal", "nominal std", f"-{step:g} %",
                           f"+{step:g} %", "-step / std", "+step / std"], classes)
+    return text
+
+
+def _bootstrap_section(boot, fit_rec):
+    """The bootstrap's spread of every parameter beside the fit's linearised std (their ratio
+    near 1 where the linearisation holds), then of every fitted table value."""
+    s = boot["summary"]
+    mode = boot["mode"]
+    how = ("the fitted trials drawn with replacement" if mode == "resample" else
+           "every fitted value re-drawn about the fit with its measurement sigma")
+    text = (f"<p>{s['succeeded']} of {s['requested']} replicate tables ({esc(mode)}: "
+            f"{esc(how)}; seed {boot['seed']}) refitted from the fit's values. The spread of "
+            f"the refits is a second measure of the parameters' uncertainty, one that needs "
+            f"no linearisation; a ratio of bootstrap std to the fit's std far from 1 says the "
+            f"linearised band is not to be trusted as it stands.</p>")
+    if s["failed"]:
+        text += ("<p class='bad'>Replicates whose refit failed (left out of the spread): "
+                 + esc(", ".join(str(k) for k in s["failed"])) + "</p>")
+    params = fit_rec.get("parameters", {})
+    rows = []
+    for name, p in boot["parameters"].items():
+        fit_std = (params.get(name) or {}).get("std")
+        ratio = (p["std"] / fit_std if p.get("std") is not None and fit_std else None)
+        rows.append({"parameter": esc(name), "fitted": num(p["nominal"]),
+                     "bootstrap mean": num(p["mean"]), "bootstrap std": num(p["std"], 3),
+                     "fit's std": num(fit_std, 3), "ratio": num(ratio, 3),
+                     "5 to 95 %": (f"{num(p['p05'])} to {num(p['p95'])}"
+                                   if p.get("p05") is not None else "not computed"),
+                     "replicates": str(p["n"])})
+    text += table(rows, ["parameter", "fitted", "bootstrap mean", "bootstrap std",
+                         "fit's std", "ratio", "5 to 95 %", "replicates"])
+    rows = [{"trial": esc(r["trial"]), "quantity": esc(quantity_label(r)),
+             "measured": num(r["measured"]), "sigma": num(r["sigma"], 3),
+             "fitted": num(r["nominal"]), "bootstrap std": num(r["std"], 3),
+             "5 to 95 %": (f"{num(r['p05'])} to {num(r['p95'])}"
+                           if r.get("p05") is not None else "not computed")}
+            for r in boot["predictions"]]
+    text += table(rows, ["trial", "quantity", "measured", "sigma", "fitted", "bootstrap std",
+                         "5 to 95 %"])
     return text

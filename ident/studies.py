@@ -29,7 +29,14 @@ import numpy as np
 import yaml
 
 from .errors import ShipidentError, UserError
-from .fitdir import BOOTSTRAP_FILE, LOO_FILE, PARTICULARS_FILE, fit_id_in, foreign_study
+from .fitdir import (
+    BOOTSTRAP_FILE,
+    LOO_FILE,
+    PARTICULARS_FILE,
+    STUDY_FILES,
+    fit_id_in,
+    foreign_study,
+)
 from .identification.data import fit_selection
 from .identification.fitting import fit
 from .jsonio import write_atomic
@@ -387,7 +394,7 @@ def read_studies(out_dir, fit_id=None):
     """{file name: record} of the studies present in out_dir (unreadable ones as errors; with
     `fit_id`, a study of another fit as an error that says so: it is not this fit's)."""
     found = {}
-    for name in (LOO_FILE, PARTICULARS_FILE):
+    for name in STUDY_FILES:
         path = os.path.join(out_dir, name)
         if os.path.exists(path):
             try:

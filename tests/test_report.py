@@ -646,3 +646,30 @@ def test_imo_rows_carry_both_bands_and_the_chance_of_meeting_the_limit(prepared,
     section = _section(_render(rec, data)[0], "IMO MSC.137(76)")
     assert "total band (±1σ)" in section and "P(value ≤ limit)" in section
     assert "not computed" not in _cells(section)
+
+
+def test_bootstrap_section_sets_its_spread_beside_the_fits_std(prepared, small_trial_figures):
+    """The report's bootstrap section: every parameter's bootstrap std beside the fit's
+    linearised std with their ratio, the failed replicates named, every fitted table value's
+    spread; without bootstrap.json it says how to run it."""
+    from dataclasses import replace
+
+    rec, data = prepared
+    page = _render(rec, data)[0]
+    assert "Not run (<code>shipident study bootstrap</code>)" in _section(page, "Bootstrap")
+    params = {n: {"nominal": p["value"], "mean": p["value"], "std": 2.0 * p["std"],
+                  "p05": p["value"] - p["std"], "p50": p["value"], "p95": p["value"] + p["std"],
+                  "n": 9} for n, p in rec["parameters"].items() if n in rec["free"]}
+    preds = [{"trial": r["trial"], "quantity": r["quantity"], "index": r["index"],
+              "measured": r["measured"], "sigma": r["sigma"], "nominal": r["fitted"],
+              "mean": r["fitted"], "std": 0.5, "p05": r["fitted"] - 1, "p50": r["fitted"],
+              "p95": r["fitted"] + 1, "n": 9} for r in rec["residuals"]]
+    boot = {"study": "bootstrap", "mode": "renoise", "seed": 3, "parameters": params,
+            "predictions": preds,
+            "summary": {"requested": 10, "succeeded": 9, "failed": [7]}}
+    section = _section(_render(rec, replace(data, bootstrap=boot))[0], "Bootstrap")
+    cells = _cells(section.split("</table>")[0])  # the parameters' table
+    assert "9 of 10 replicate tables" in section
+    assert "Replicates whose refit failed (left out of the spread): 7" in section
+    assert cells.count("2") == len(params)  # the ratio column: bootstrap std / fit's std
+    assert len(re.findall(r"<tr", section)) >= len(params) + len(preds)
