@@ -23,14 +23,17 @@ others from the priors' means and stds, clipped to the bounds; `--starts N` over
 case's count: 20 on the catamaran and the mismatch table and 5 on the others by default).
 Each start runs both methods in turn, so a change of the machine's load affects both alike.
 A start succeeds when the fit converged and verified (`FitResult.success`). Printed per case
-and method: successes, median wall time, median final objective, and per start whether
-multiple shooting ended at the forward method's objective or lower (within 1e-3 relative:
+and method: successes, median wall time, median final objective of the successes (and,
+in the JSON, where the failed solves stopped), and per start whether multiple shooting ended
+at the forward method's objective or lower (a failed forward solve counts with the objective
+where it stopped) (within 1e-3 relative:
 the two transcriptions' discretisations differ by up to about that). The compiled-code
 cache is warmed by a first fit of each case that is not counted.
 """
 
 import argparse
 import json
+import math
 import statistics
 import sys
 import tempfile
@@ -97,18 +100,26 @@ def one(ts, start, kwargs):
                "n_data": len(res.residuals), "iterations": int(res.solver.iterations),
                "status": res.solver.status, "method": res.to_json()["solver"]["method"]}
     except ShipidentError as exc:
-        rec = {"success": False, "objective": None, "status": str(exc)[:300]}
+        # a solve that did not converge still has an objective where it stopped
+        rep = getattr(exc, "report", None)
+        obj = getattr(rep, "objective", None)
+        rec = {"success": False,
+               "objective": float(obj) if obj is not None and math.isfinite(obj) else None,
+               "status": str(exc)[:300]}
     rec["wall_s"] = time.perf_counter() - t0
     return rec
 
 
 def summary(rows):
     ok = [r for r in rows if r["success"]]
-    objs = [r["objective"] for r in rows if r["objective"] is not None]
+    objs = [r["objective"] for r in ok]
+    stopped = [r["objective"] for r in rows if not r["success"] and r["objective"] is not None]
     return {"success": len(ok), "starts": len(rows),
             "median_wall_s": statistics.median(r["wall_s"] for r in rows),
             "median_objective": statistics.median(objs) if objs else None,
-            "best_objective": min(objs) if objs else None}
+            "best_objective": min(objs) if objs else None,
+            # where the failed solves stopped (not converged, or not verified)
+            "median_objective_failed": statistics.median(stopped) if stopped else None}
 
 
 def main(argv=None):

@@ -457,3 +457,18 @@ def test_approach_speed_prior_needs_a_free_approach_speed(twin_file):
 def test_forward_trial_must_exist(twin_file):
     with pytest.raises(UserError, match="fit.forward.*no trial 'nope'"):
         fit(twin_file, free=["N_r"], kinds=["simulation"], forward=["nope"])
+
+
+def test_a_start_whose_events_do_not_occur_is_moved_toward_the_prior(twin_file, truth, ship):
+    """At N_v = -0.3 (about twice the prior) the 10/10 zig-zag's yaw rate never turns, so no
+    transcription exists there: the start is moved along the line to the prior mean until
+    every event occurs, the fit converges to the truth and the record says how far it was
+    moved."""
+    others = ship.with_params(**{k: v for k, v in truth.items() if k != "N_v"})
+    res = fit(twin_file, free=["N_v"], ship=others, prior_weight=0.0, kinds=["simulation"],
+              start={"N_v": -0.3})
+    assert res.success
+    assert res.values()["N_v"] == pytest.approx(truth["N_v"], rel=1e-3)
+    pulled = res.start["pulled_toward_prior"]
+    assert 0 < pulled < 1
+    assert any(f"moved {100 * pulled:g} % of the way to the prior mean" in n for n in res.notes)

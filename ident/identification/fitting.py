@@ -186,10 +186,18 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     if fwd:
         notes.append("fitted by forward simulation (single shooting, central differences): "
                      + ", ".join(fwd))
-    if kept.start_info:
-        info = kept.start_info
+    info = kept.start_info
+    if "objective_before" in info:
         notes.append(f"convex start: objective {info['objective_before']:.6g} -> "
                      f"{info['objective_after']:.6g} (bounded Gauss-Newton step by cvxpy)")
+    if info.get("pulled_toward_prior"):
+        notes.append(f"the start kept was moved {100 * info['pulled_toward_prior']:g} % of the "
+                     "way to the prior mean: at the start drawn, a trial's events did not "
+                     "occur")
+    pulled = sum(1 for o in outcomes if o.start_info.get("pulled_toward_prior"))
+    if pulled and starts > 1:
+        notes.append(f"{pulled} of {starts} starts were moved toward the prior mean until "
+                     "every trial's events occurred")
     notes += kept.report.notes
     records = [o.record(o is kept) for o in outcomes] if starts > 1 else []
     if starts > 1:

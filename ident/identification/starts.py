@@ -109,10 +109,13 @@ class StartOutcome:
     def record(self, kept: bool) -> dict:
         """fit.json's `starts` entry."""
         obj = self.objective
-        return {"objective": obj if np.isfinite(obj) else None, "success": self.success,
-                "iterations": int(self.report.iterations) if self.report is not None else 0,
-                "wall_s": self.wall_s, "kept": kept,
-                "start": [float(v) for v in self.z0]}
+        rec = {"objective": obj if np.isfinite(obj) else None, "success": self.success,
+               "iterations": int(self.report.iterations) if self.report is not None else 0,
+               "wall_s": self.wall_s, "kept": kept,
+               "start": [float(v) for v in self.z0]}
+        if self.start_info.get("pulled_toward_prior"):
+            rec["pulled_toward_prior"] = self.start_info["pulled_toward_prior"]
+        return rec
 
 
 def draw_starts(space: ParameterSpace, n: int, seed: int | None, first: np.ndarray
@@ -141,17 +144,9 @@ def run_start(job: StartJob, z0: np.ndarray) -> StartOutcome:
         z, start_info = convex_step(job.ship, job.trials, job.space, job.data,
                                     job.prior_weight, z0, runs=runs)
     # clipped: a start on a bound of 0 maps onto it only to within rounding
-    theta0 = map(float, job.space.clipped(z))
-    p0 = job.ship.params.with_values(**dict(zip(job.space.free, theta0))).values
-    shoots = []
-    for t in job.trials:
-        if t.id in job.forward:
-            continue
-        try:
-            shoots.append(prepare_trial(job.ship, t, p0, run=runs.get(t.id)))
-        except ManoeuvreError as exc:
-            raise ManoeuvreError(f"trial {t.id}: its events do not occur with the starting "
-                                 f"parameters: {exc}") from None
+    z, shoots, pulled = _shoots_at(job, z, runs)
+    if pulled:
+        start_info = {**start_info, "pulled_toward_prior": pulled}
     fwd = [t for t in job.trials if t.id in job.forward]
     problem = Problem(job.ship, job.space, job.data, job.prior_weight, shoots, fwd,
                       job.approach)
@@ -170,6 +165,41 @@ def run_start(job: StartJob, z0: np.ndarray) -> StartOutcome:
     ver = verify(job.ship, [s.trial for s in nlp.shoots] + list(nlp.forward_trials), fitted,
                  nlp.data, model)
     return StartOutcome(z0, nlp, w, report, ver, start_info, time.perf_counter() - t0)
+
+
+#: a drawn start whose trials' events do not occur is moved toward the prior mean by these
+#: fractions of its distance in turn (the first at which every event occurs is used)
+PULL_FRACTIONS = (0.25, 0.5, 0.75, 0.875, 0.9375)
+
+
+def _shoots_at(job, z, runs):
+    """(z, the prepared shooting trials, pulled) at the start z. Where a trial's events do not
+    occur at z (a draw far out in the priors' tails: a zig-zag whose yaw rate never turns),
+    no transcription exists there, so the start is moved along the line to the prior mean
+    (z = 0) by PULL_FRACTIONS of its distance until every event occurs: the start stays as
+    far out as the model allows. `pulled` is the fraction used (0: none). The prior mean's
+    own start, or one that no fraction rescues, raises ManoeuvreError naming the trial."""
+    z = np.asarray(z, dtype=float)
+    first = None
+    for pulled in (0.0,) + (PULL_FRACTIONS if np.any(z) else ()):
+        zk = (1.0 - pulled) * z
+        p0 = job.ship.params.with_values(
+            **dict(zip(job.space.free, map(float, job.space.clipped(zk))))).values
+        shoots = []
+        for t in job.trials:
+            if t.id in job.forward:
+                continue
+            try:
+                # the convex start's runs belong to z itself, not to a pulled start
+                shoots.append(prepare_trial(job.ship, t, p0,
+                                            run=None if pulled else runs.get(t.id)))
+            except ManoeuvreError as exc:
+                first = first or (f"trial {t.id}: its events do not occur with the "
+                                  f"starting parameters: {exc}")
+                break
+        else:
+            return zk, shoots, pulled
+    raise ManoeuvreError(first + (" (nor on the way to the prior mean)" if np.any(z) else ""))
 
 
 def _solve(job, nlp, z0):
