@@ -16,7 +16,12 @@ model-mismatch table:
   per dof about 5.6) from a structurally different model.
 
     python benchmarks/fit_engine.py [--json] [--cases catamaran,roro1,...] [--starts N]
-                                    [--seed S]
+                                    [--seed S] [--shard K/N]
+    python benchmarks/fit_engine.py --merge SHARD.json ... [--json]
+
+`--shard K/N` runs only every N-th start (from K, 0-based) so that one case's starts can run
+in N processes at once (each warms its own cache first); `--merge` prints the record of the
+shards' `--json` outputs joined.
 
 The starts are drawn as `shipident fit --starts` draws them (start 1 at the prior mean, the
 others from the priors' means and stds, clipped to the bounds; `--starts N` overrides every
@@ -122,40 +127,51 @@ def summary(rows):
             "median_objective_failed": statistics.median(stopped) if stopped else None}
 
 
+def case_record(rows):
+    """A case's record from its runs {method: [run, ...]} (in start order)."""
+    lower = sum(1 for a, b in zip(rows["multiple_shooting"], rows["forward"])
+                if a["objective"] is not None and (b["objective"] is None or a["objective"]
+                                                   <= b["objective"] * (1 + OBJ_REL)))
+    rec = {m: summary(r) for m, r in rows.items()}
+    rec["shooting_at_or_below_forward"] = lower
+    rec["time_ratio_forward_over_shooting"] = (rec["forward"]["median_wall_s"]
+                                               / rec["multiple_shooting"]["median_wall_s"])
+    rec["runs"] = rows
+    return rec
+
+
+def merged(paths):
+    """The record of several shards' --json outputs (`--shard K/N`), runs back in start
+    order."""
+    runs = {}
+    for path in paths:
+        with open(path, encoding="utf-8") as fh:
+            for name, rec in json.load(fh).items():
+                mine = runs.setdefault(name, {"multiple_shooting": [], "forward": []})
+                for m in mine:
+                    mine[m].extend(rec["runs"][m])
+    for rows in runs.values():
+        for m in rows:
+            rows[m].sort(key=lambda r: r.get("start", 0))
+    return {name: case_record(rows) for name, rows in runs.items()}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--cases", default=",".join(DEFAULT_STARTS))
     ap.add_argument("--starts", type=int, default=None)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--shard", default="0/1",
+                    help="K/N: run only the starts k with k %% N == K (0-based), to spread "
+                         "one case over processes; --merge joins the shards' --json files")
+    ap.add_argument("--merge", nargs="+", metavar="JSON",
+                    help="print the record of these shards' --json outputs instead of running")
     args = ap.parse_args(argv)
-    tmp = tempfile.mkdtemp(prefix="shipident-engine-")
-    all_cases = cases(tmp)
-    out = {}
-    for name in [c.strip() for c in args.cases.split(",") if c.strip()]:
-        ts, common, shoot_only = all_cases[name]
-        space = space_of(ts, common)
-        n = args.starts or DEFAULT_STARTS[name]
-        starts = [space.values(z) for z in draw_starts(space, n, args.seed, space.z_of({}))]
-        one(ts, starts[0], {**common, **shoot_only})  # warm the compiled-code cache
-        rows = {"multiple_shooting": [], "forward": []}
-        for k, start in enumerate(starts):
-            rows["multiple_shooting"].append(one(ts, start, {**common, **shoot_only}))
-            rows["forward"].append(one(ts, start, {**common, "method": "forward"}))
-            # progress on stderr, also with --json (stdout holds only the record)
-            ms, fw = rows["multiple_shooting"][-1], rows["forward"][-1]
-            print(f"  {name} start {k + 1}/{n}: shooting {ms['success']} "
-                  f"{ms['wall_s']:.1f} s obj {ms['objective']}; forward {fw['success']} "
-                  f"{fw['wall_s']:.1f} s obj {fw['objective']}", file=sys.stderr, flush=True)
-        lower = sum(1 for a, b in zip(rows["multiple_shooting"], rows["forward"])
-                    if a["objective"] is not None and (b["objective"] is None or a["objective"]
-                                                       <= b["objective"] * (1 + OBJ_REL)))
-        rec = {m: summary(r) for m, r in rows.items()}
-        rec["shooting_at_or_below_forward"] = lower
-        rec["time_ratio_forward_over_shooting"] = (rec["forward"]["median_wall_s"]
-                                                   / rec["multiple_shooting"]["median_wall_s"])
-        rec["runs"] = rows
-        out[name] = rec
+    if args.merge:
+        out = merged(args.merge)
+    else:
+        out = run_cases(args)
     if args.json:
         json.dump(out, sys.stdout, indent=1)
         print()
@@ -171,6 +187,35 @@ def main(argv=None):
               f" shooting at or below forward's objective on "
               f"{rec['shooting_at_or_below_forward']}/{rec['multiple_shooting']['starts']}")
     return 0
+
+
+def run_cases(args):
+    """{case: record} of the cases and starts the options ask for."""
+    shard, shards = (int(x) for x in args.shard.split("/"))
+    tmp = tempfile.mkdtemp(prefix="shipident-engine-")
+    all_cases = cases(tmp)
+    out = {}
+    for name in [c.strip() for c in args.cases.split(",") if c.strip()]:
+        ts, common, shoot_only = all_cases[name]
+        space = space_of(ts, common)
+        n = args.starts or DEFAULT_STARTS[name]
+        starts = [space.values(z) for z in draw_starts(space, n, args.seed, space.z_of({}))]
+        one(ts, starts[0], {**common, **shoot_only})  # warm the compiled-code cache
+        rows = {"multiple_shooting": [], "forward": []}
+        for k, start in enumerate(starts):
+            if k % shards != shard:
+                continue
+            rows["multiple_shooting"].append({"start": k + 1,
+                                              **one(ts, start, {**common, **shoot_only})})
+            rows["forward"].append({"start": k + 1,
+                                    **one(ts, start, {**common, "method": "forward"})})
+            # progress on stderr, also with --json (stdout holds only the record)
+            ms, fw = rows["multiple_shooting"][-1], rows["forward"][-1]
+            print(f"  {name} start {k + 1}/{n}: shooting {ms['success']} "
+                  f"{ms['wall_s']:.1f} s obj {ms['objective']}; forward {fw['success']} "
+                  f"{fw['wall_s']:.1f} s obj {fw['objective']}", file=sys.stderr, flush=True)
+        out[name] = case_record(rows)
+    return out
 
 
 if __name__ == "__main__":
