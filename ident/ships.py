@@ -103,6 +103,7 @@ def ship_data(source: str | TrialSet, case: int | None = None,
     shipped = is_shipped(ts)
     where = f"trialdata/{ts.ship}.yaml" if shipped else str(ts.file)
     values, origins, model = _values(ts, case), {}, ts.model
+    sources = _sources(ts, case)
     if is_generic(ts):  # a generic kind: every particular from the file itself
         origins = dict.fromkeys(values, "file")
     elif not shipped:  # a user's file: what it omits, the built-in ship gives
@@ -111,11 +112,14 @@ def ship_data(source: str | TrialSet, case: int | None = None,
         inherited = {k: v for k, v in _values(base, base_case).items() if k not in values}
         origins = {**dict.fromkeys(values, "file"), **dict.fromkeys(inherited, "built-in")}
         values = {**inherited, **values}
+        sources = {**_sources(base, base_case), **sources}
         model = _merged_model(base.model, ts.model)
     # a `model.rudder` component writes the rudder's particulars in the model: section
     kind = model.get("kind", ts.ship) if model else ts.ship
     from_model = component_particulars(kind, model)
     values.update(from_model)
+    rudder_source = ((model or {}).get("rudder") or {}).get("source") or f"{where} model.rudder"
+    sources.update(dict.fromkeys(from_model, rudder_source))
     origins.update(dict.fromkeys(from_model, "file") if origins else {})
     changed = dict(changes or {})
     unknown = sorted(set(changed) - set(values))
@@ -125,7 +129,7 @@ def ship_data(source: str | TrialSet, case: int | None = None,
     title = ts.title + ("" if not changed else f" (particulars changed: {changed})")
     return ShipData(name=ts.ship, title=title, particulars=values, where=where, case=case,
                     cases={n: c.title for n, c in ts.cases.items()}, origins=origins,
-                    model=model)
+                    model=model, sources=sources)
 
 
 def _merged_model(base: Mapping, own: Mapping) -> dict:
@@ -144,6 +148,16 @@ def _values(ts: TrialSet, case: int | None) -> dict:
     if effective in ts.cases:
         names += [k for k in ts.cases[effective].changes if k not in ts.particulars]
     return {k: ts.particular(k, effective) for k in names}
+
+
+def _sources(ts: TrialSet, case: int | None) -> dict:
+    """Where each particular of `ts` comes from (its `source`, or "assumed: WHY"), with the
+    changes of `case` (default the first case) applied."""
+    effective = case if case is not None or not ts.cases else min(ts.cases)
+    entries = dict(ts.particulars)
+    if effective in ts.cases:
+        entries.update(ts.cases[effective].changes)
+    return {k: e.source if e.source else f"assumed: {e.assumed}" for k, e in entries.items()}
 
 
 def _build(data: ShipData, **options) -> Ship:

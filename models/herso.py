@@ -1,28 +1,30 @@
-"""The built-in ship `herso1`: the inland motor cargo vessel MV HERSO 1 (Johann Welker type) of
+"""The HERSO 1 model family: the inland motor cargo vessel MV HERSO 1 (Johann Welker type) of
 seed 002 (Hargitai, Schweighofer & Simongáti 2019, Periodica Polytechnica Transp. Eng.
-47(2):111-117, doi:10.3311/PPtr.10609) in its five
-retrofit cases, built from existing components:
+47(2):111-117, doi:10.3311/PPtr.10609), the parts from which the generic kind `ship: inland`
+(shipident.models.generic_inland) builds any inland ship, the built-in `herso1` in its five
+retrofit cases among them (trialdata/herso1.yaml, `model: {kind: inland}`):
 
 * hull: `shipident.models.inland.CrossFlowHull` (Holtrop & Mennen 1982 resistance, seed-002
   cross-flow lateral force and moment, slender-body lift) on a `HoltropHull` of the case's
   particulars;
-* propulsion: `PowerLimitedShaft` (this module: the 780 kW Deutz RBV 8M 545, directly driven,
-  393 rpm at most) around `shipident.models.propulsors.ShaftPropellers` with the ducted Ka4-70 in
-  nozzle 19A, P/D 1.175, D 1.55 m, Z = 4 (`Ka470Nozzle19A` made four-quadrant by
-  `design_characteristic`); case 5: `pump_propeller_scenario`, an ASSUMED characteristic;
-* rudder: `shipident.models.inland.CoefficientRudder` with `rudder_parameters` of the case's rudder
-  system (4-bladed conventional 10.08 m2 in cases 1, 2, 5; 2-bladed fishtail 6.5 m2 in case 3;
-  3-bladed Jenckel 7.5 m2 in case 4); its slipstream factor k_slip bounded by the jet's
-  momentum (`momentum_bound_k_slip`: the jet part of the hard-over lateral force is the thrust
-  turned through the rudder angle);
+* propulsion: `PowerLimitedShaft` (this module: for HERSO 1 the 780 kW Deutz RBV 8M 545,
+  directly driven, 393 rpm at most) around `shipident.models.propulsors.ShaftPropellers` with
+  the particular `propulsor`: the ducted Ka4-70 in nozzle 19A (HERSO 1: P/D 1.175, D 1.55 m,
+  Z = 4; `Ka470Nozzle19A` made four-quadrant by `design_characteristic`), or (case 5)
+  `pump_propeller_scenario`, an ASSUMED characteristic;
+* rudder: `shipident.models.inland.CoefficientRudder` with `rudder_parameters` of the rudder
+  system (HERSO 1: 4-bladed conventional 10.08 m2 in cases 1, 2, 5; 2-bladed fishtail 6.5 m2
+  in case 3; 3-bladed Jenckel 7.5 m2 in case 4); its slipstream factor k_slip bounded by the
+  jet's momentum (`momentum_bound_k_slip`: the jet part of the hard-over lateral force is the
+  thrust turned through the rudder angle);
 * `shipident.models.propulsors.BowThruster` (control `bow_thruster`, 0 in every trial);
 * added masses from seed 002's momentum-thickness formulas (`shipident.models.inland.
   momentum_thickness_added_masses`), evaluated with the case's hull.
 
-Each case changes only what its retrofit changes: case 2 the particulars its trial-file entry
-changes (length and displacement; every empirical estimate follows the new hull), cases 3-4
-the rudder system (type, area, blade count, hence blade geometry and coefficients), case 5 the
-propulsor characteristic. Fresh water, rho = 1000 kg/m3 (trial file).
+Each HERSO 1 case changes only what its retrofit changes, as particulars of its trial-file
+entry: case 2 the length and displacement (every empirical estimate follows the new hull),
+cases 3-4 the rudder system (type, area, blade count, hence blade geometry and coefficients),
+case 5 the `propulsor`. Fresh water, rho = 1000 kg/m3 (trial file).
 
 Engine (`PowerLimitedShaft`): the shaft turns at the ordered revolutions n_cmd (1/s; rps =
 rpm/60, directly driven), except with the control `full_throttle` = 1, when the fuel rack is at
@@ -46,8 +48,6 @@ import math
 
 import casadi as ca
 import numpy as np
-
-from shipident.errors import UserError
 
 from .fourquadrant import (
     FOURQ_B4_70,
@@ -77,7 +77,6 @@ from .ship import Component, Ship
 from .shipdata import ShipData
 
 KMH = 1.0 / 3.6
-TRIAL_FILE = "trialdata/herso1.yaml"
 SEED = "seed 002"
 
 # the seed paper and Holtrop & Mennen, as in shipident.models.inland
@@ -92,10 +91,12 @@ CITATIONS = INLAND_CITATIONS[:2] + (
 RUDDER_KIND = {"conventional profile": "conventional", "fishtail profile": "fishtail",
                "Jenckel type": "jenckel"}
 
+#: The propulsors of the particular `propulsor` (the trial file's text -> the characteristic
+#: `propulsor_characteristic` makes): the Ka4-70 in nozzle 19A, or case 5's assumed
+#: pump-propeller scenario (shipident.models.openwater.pump_propeller_scenario).
+PROPULSORS = ("nozzle propeller", "pump propeller")
+
 #: Assumed geometry and interaction values (each becomes a Parameter or a documented constant).
-#: Rudder blade height (m): the blades hang below the tunnel within the 2.7 m draught; the same
-#: 1.8 m as the HERSO 1 instance of tests/test_inland.py (no drawing of the ship available).
-RUDDER_HEIGHT = 1.8
 #: Blades counted in the propeller jet for the geometric bound of k_slip: the jet of the ducted
 #: propeller keeps about the nozzle's width (1.55 m) and its momentum is counted once, so at most
 #: one blade's chord times the jet's width sees the slipstream (shipident.models.inland.
@@ -115,16 +116,6 @@ KQ_FIT_J = (0.0, 0.8)
 STALL_WIDTH = math.radians(4.0)
 
 
-def _case(data):
-    case = data.case
-    if case is None:
-        return 1, "no case given: case 1 (as-is)"
-    if isinstance(case, bool) or not isinstance(case, int) or case not in data.cases:
-        raise UserError(f"ship 'herso1': unknown case {case!r}; cases: "
-                        f"{', '.join(str(c) for c in sorted(data.cases))}")
-    return case, ""
-
-
 def herso_hull(pt, C_M=0.99, C_WP=0.93, lcb=1.0, L_WL=None):
     """HoltropHull of a case from its particulars `pt` (dict name -> value).
 
@@ -140,6 +131,13 @@ def herso_hull(pt, C_M=0.99, C_WP=0.93, lcb=1.0, L_WL=None):
     return HoltropHull(L=pt["LWL_m"] if L_WL is None else L_WL, B=pt["B_m"], T_F=pt["T_m"],
                        T_A=pt["T_m"], volume=pt["displacement_t"] * 1000.0 / pt["rho_kg_m3"],
                        lcb=lcb, C_M=C_M, C_WP=C_WP)
+
+
+def _cite(name, pt, where):
+    """A parameter's source that is the particular `name` of `pt`: "SOURCE (WHERE particular
+    NAME)", or "WHERE particular NAME" when the trial file's source is not known."""
+    given = f"{where} particular {name}"
+    return f"{pt.sources[name]} ({given})" if name in pt.sources else given
 
 
 def kq_quadratic(char, J_range=KQ_FIT_J, n_points=81):
@@ -279,7 +277,7 @@ def momentum_bound_k_slip(rudder, D_P, delta_max):
     return float(A_0 * math.sin(delta_max) / (float(C_L) * rudder["A_R"]))
 
 
-def _interaction(pt, where=TRIAL_FILE):
+def _interaction(pt, where):
     """Wake fraction and thrust deduction ahead, from the block coefficient (floats, sources)."""
     Cb = pt["Cb"]
     w = 0.5 * Cb - 0.05
@@ -293,10 +291,12 @@ def _interaction(pt, where=TRIAL_FILE):
     return w, t, src
 
 
-def _characteristic(case, pt, n_max, w):
-    """The propulsor's four-quadrant characteristic for the case."""
+def propulsor_characteristic(propulsor, pt, n_max, w):
+    """The four-quadrant characteristic of a propulsor of PROPULSORS: the Ka4-70 in nozzle
+    19A of pitch ratio PD and Z_blades blades (`design_characteristic`), or the pump-propeller
+    scenario derived from it (diameter Dp_m, m; maximum revolutions n_max, 1/s; wake w)."""
     ka = Ka470Nozzle19A(pt["PD"], Z=int(pt["Z_blades"]))
-    if case != 5:
+    if propulsor == "nozzle propeller":
         return design_characteristic(ka)
     pump = pump_propeller_scenario(ka, D=pt["Dp_m"], n=n_max, w=w)
     # the other quadrants as the original propeller's (the same turned B4-70 base)
@@ -304,13 +304,17 @@ def _characteristic(case, pt, n_max, w):
     return Corrected4Q(base, pump, name="pump propeller scenario (4Q)")
 
 
-def _parameters(case, pt, hull, U_ref, where=TRIAL_FILE, rudder_height=RUDDER_HEIGHT,
-                x_G=None, speed_source=f"{SEED} Sec. 5, 18 km/h",
-                hull_source="C_M 0.99, C_WP 0.93, lcb +1 % assumed"):
-    """The ParameterSet of a case (every value with its source). A generic inland ship
-    (shipident.models.generic_inland) gives its file (`where`), rudder blade height (m), x_G
-    (m, None: the assumed 1 % of L_WL) and what its speed and hull form came from."""
+def inland_parameters(pt, case, hull, U_ref, speed_source, hull_source):
+    """The ParameterSet of an inland ship (every value with its source) from its particulars
+    `pt` (a ShipData: Lpp_m, T_m, rho_kg_m3, Cb, Dp_m, power_kW, AR_m2, n_rudders,
+    rudder_type, HR_m (blade height, m), delta_max_deg, xG_m if given (else the assumed 1 %
+    of L_WL); their trial-file sources in `pt.sources` where the parameters cite them), its
+    `case` (None: a ship without cases), `hull` (herso_hull), the service speed U_ref (m/s)
+    and what that speed and the hull form came from (texts)."""
+    where = pt.where
     rho, L = pt["rho_kg_m3"], pt["Lpp_m"]
+    rudder_height = float(pt["HR_m"])
+    x_G = float(pt["xG_m"]) if "xG_m" in pt else None
     of_case = f" case {case}" if case is not None else ""
     hull_src = (f"{where}{of_case} particulars (LWL_m, B_m, T_m, displacement_t), "
                 f"{hull_source} (shipident.models.herso.herso_hull)")
@@ -366,8 +370,7 @@ def _parameters(case, pt, hull, U_ref, where=TRIAL_FILE, rudder_height=RUDDER_HE
                        f"{SEED} Sec. 3 (one propeller in a tunnel on the centre line)",
                        s.description) for s in shaft]
     engine = [
-        P("P_max", pt["power_kW"] * 1e3, "W", 1.0, None, f"{SEED} Table 1 ({where} "
-          "particular power_kW)" if where == TRIAL_FILE else f"{where} particular power_kW",
+        P("P_max", pt["power_kW"] * 1e3, "W", 1.0, None, _cite("power_kW", pt, where),
           "rated brake power of the main engine"),
         P("eta_S", 0.98, "-", 0.5, 1.0,
           "assumed: shaft-line efficiency of a directly driven shaft (bearings and seals, no "
@@ -381,12 +384,14 @@ def _parameters(case, pt, hull, U_ref, where=TRIAL_FILE, rudder_height=RUDDER_HE
     aspect = 2.0 * rudder_height**2 / A_blade
     k_area = slipstream_area_fraction(pt["Dp_m"], A_R, n_bl, rudder_height,
                                       blades_in_jet=BLADES_IN_JET, ducted=True)
+    area = f"{where}{of_case} particular AR_m2"
+    height = ("assumed" if pt.sources.get("HR_m", "").startswith("assumed")
+              else f"({where} particular HR_m)")
     common = dict(
         A_R=A_R, aspect_ratio=aspect, x_R=-0.5, n_blades=n_bl, propeller=True,
-        area_source=(f"{where}{of_case} particular AR_m2 ({SEED} Sec. 3 Option 2)"
-                     if where == TRIAL_FILE else f"{where} particular AR_m2"),
+        area_source=f"{area} ({pt.sources['AR_m2']})" if "AR_m2" in pt.sources else area,
         aspect_source=(f"assumed: 2 h^2 / A_blade, blade height h = {rudder_height} m "
-                       f"{'assumed' if where == TRIAL_FILE else f'({where} particular HR_m)'}, "
+                       f"{height}, "
                        f"A_blade = {A_blade:.3g} m2 = A_R / {n_bl} blades; doubled because the "
                        "hull closes the blades' upper ends"),
         x_R_source="assumed: rudders at the aft perpendicular")
@@ -412,44 +417,6 @@ def _parameters(case, pt, hull, U_ref, where=TRIAL_FILE, rudder_height=RUDDER_HE
     return ParameterSet(params + masses + shaft + engine + rud + bt)
 
 
-def build_herso1(data: ShipData) -> Ship:
-    """The ship `herso1` in one of its five retrofit cases, from its particulars.
-
-    Parameters
-    ----------
-    data : ShipData
-        The particulars of trialdata/herso1.yaml with the case's changes applied (Lpp_m,
-        LWL_m, B_m, T_m, Dp_m (m), AR_m2 (m2), displacement_t (t), rho_kg_m3 (kg/m3),
-        rpm_max_rpm (rpm), power_kW (kW), delta_max_deg (deg), Cb, PD, Z_blades, n_rudders,
-        rudder_type); ``data.case`` 1..5, or None for case 1 (the as-is ship, with a note in
-        the title).
-
-    Returns
-    -------
-    Ship
-        Cross-flow hull, power-limited shaft with the case's propulsor, coefficient rudder(s)
-        and a bow thruster; valid astern.
-
-    Raises
-    ------
-    UserError
-        For a case not in ``data.cases`` (1..5).
-    """
-    case, note = _case(data)
-    pt = data  # read through ShipData, so the data layer knows which particulars were read
-    n_max = pt["rpm_max_rpm"] / 60.0
-    U_ref = 18.0 * KMH  # seed 002 Sec. 5: design speed 18 km/h
-    hull = herso_hull(pt)
-    w = _interaction(pt)[0]
-    char = _characteristic(case, pt, n_max, w)
-    params = _parameters(case, pt, hull, U_ref)
-    title = f"{data.title} -- case {case}: {data.cases[case]}" + (f" ({note})" if note else "")
-    # 4 deg/s: Lloyd's Register Rules for Inland Waterways Ships Pt 5 Ch 15 2.1.2 (power-
-    # driven steering, an average 4 deg/s through the whole arc at full speed;
-    # imorules.com/IWW_PT5_CH15_2.html); not in the seed
-    return assemble_inland(data, case, title, hull, char, params, U_ref, n_max, math.radians(4.0))
-
-
 def assemble_inland(data: ShipData, case, title, hull, char, params, U_ref, n_max,
                     rudder_rate, citations=CITATIONS) -> Ship:
     """The one path from an inland ship's parts to a right-hand side: cross-flow hull,
@@ -470,9 +437,6 @@ def assemble_inland(data: ShipData, case, title, hull, char, params, U_ref, n_ma
         const=const, U_service=U_ref, delta_max=math.radians(pt["delta_max_deg"]),
         rudder_rate_default=rudder_rate, has_astern=True, citations=citations,
         operation=HersoOperation(n_max))
-
-
-BUILDERS = {"herso1": build_herso1}
 
 
 def top_speed(ship, p=None):

@@ -32,6 +32,10 @@ class ShipData:
         Particular name -> where its value came from: ``"file"`` (the trial file given) or
         ``"built-in"`` (the built-in ship's own file, for a particular a user's file omits);
         empty for a built-in ship's own file.
+    sources : Mapping[str, str]
+        Particular name -> where its value comes from, as the trial file gives it (its
+        `source`, or ``"assumed: WHY"``), for the parameter sources that cite a particular;
+        may be empty (then a source names the particular and `where`).
     model : Mapping
         A generic kind's `model:` section as the loader normalised it ({hull, propeller,
         values: {name: {value, source}}}); empty for a built-in ship.
@@ -48,6 +52,7 @@ class ShipData:
     cases: Mapping = field(default_factory=dict)
     origins: Mapping = field(default_factory=dict)
     model: Mapping = field(default_factory=dict)
+    sources: Mapping = field(default_factory=dict)
     read: set = field(default_factory=set, compare=False, repr=False)
 
     def __getitem__(self, key):

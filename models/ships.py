@@ -239,7 +239,7 @@ def assemble_mmg(data: ShipData, params: ParameterSet, volume: float, U_service:
 #: the built-in ships built by a generic kind from their trial file's `model:` section
 #: (`model.kind`): built-in ship -> kind
 BUILTIN_KINDS = {"kvlcc2": "mmg", "kvlcc2_l7": "mmg", "roro2": "twin_screw",
-                 "catamaran": "waterjet"}
+                 "catamaran": "waterjet", "herso1": "inland"}
 
 #: name -> builder(ShipData) -> Ship
 _BUILDERS = {
@@ -253,7 +253,7 @@ def _register(module_name):
     _BUILDERS.update(importlib.import_module(f"{__package__}.{module_name}").BUILDERS)
 
 
-for _module in ("catamaran", "herso", "roro"):
+for _module in ("catamaran", "roro"):
     _register(_module)
 
 
@@ -274,8 +274,17 @@ def _build_catamaran(data: ShipData, **options) -> Ship:
     return build_waterjet(data, **options)
 
 
+def _build_herso1(data: ShipData) -> Ship:
+    """herso1 (in any of its cases) from its trial file, a file of the generic kind `inland`
+    (`shipident.models.generic_inland.build_inland`)."""
+    from .generic_inland import build_inland  # builds on this module: imported here
+
+    return build_inland(data)
+
+
 _BUILDERS["roro2"] = _build_roro2
 _BUILDERS["catamaran"] = _build_catamaran
+_BUILDERS["herso1"] = _build_herso1
 
 
 def known_ships() -> list[str]:

@@ -70,7 +70,14 @@ particulars:
       'Speed of the vessel - with barge fully loaded' (pushing a loaded barge). Not the solo
       vessel's top speed: the paper's own straight runs of the vessel alone reach about 22 km/h
       (Table 3), which the paper says may be slightly overestimated (Holtrop is a seagoing
-      method).
+      method). Not the speed of the model (design_speed_km_h).
+  design_speed_km_h:
+    value: 18
+    source: "seed 002 Sec. 5"
+    note: >-
+      the design speed named in the conclusions: the service speed of the model (the approach
+      speed of a manoeuvre without --u0 and of the turns below) and the speed at which the
+      added masses' coefficients are evaluated (ship kind inland)
   power_kW:
     value: 780
     source: "seed 002 Table 1"
@@ -92,6 +99,10 @@ particulars:
     value: "Ka4-70 in nozzle 19A, FPP, in a tunnel"
     source: "seed 002 Sec. 3 Option No. 3 ('the original Ka4-70 19A (P/D=1.175) propeller') and Sec. 3 ('propeller in nozzle in a tunnel')"
     note: "Table 1 says '5 bladed FPP'; see Z_blades"
+  propulsor:
+    value: "nozzle propeller"
+    source: "seed 002 Sec. 3 Option No. 3 ('the original Ka4-70 19A (P/D=1.175) propeller')"
+    note: "the propulsor model of ship kind inland: the Ka4-70 in nozzle 19A (models/herso.py)"
   Z_blades:
     value: 4
     assumed: >-
@@ -116,8 +127,8 @@ particulars:
       with the Table 1 values and the assumed fresh water.
   AR_m2:
     value: 10.08
-    source: "seed 002 Sec. 3 Option No. 2 ('4 rudder blades with conventional profile and 10.08 m2 total rudder area')"
-    note: "total area of all rudder blades"
+    source: "seed 002 Sec. 3 Option 2"
+    note: "total area of all rudder blades: '4 rudder blades with conventional profile and 10.08 m2 total rudder area'"
   n_rudders:
     value: 4
     source: "seed 002 Sec. 3 ('conventional rudder system with 4 rudder blades') and Table 2"
@@ -128,6 +139,18 @@ particulars:
     value: "yes"
     source: "seed 002 Sec. 3 ('a bow thruster'), Fig. 1 (Y_BT)"
     note: "not used in the trials of this file"
+  HR_m:
+    value: 1.8
+    assumed: >-
+      rudder blade height, not in the seed (no drawing of the ship available): the blades hang
+      below the tunnel within the 2.7 m draught; the same 1.8 m as the HERSO 1 instance of
+      tests/test_inland.py
+  rudder_rate_deg_s:
+    value: 4
+    assumed: >-
+      not in the seed: Lloyd's Register Rules for Inland Waterways Ships Pt 5 Ch 15 2.1.2
+      (power-driven steering, an average 4 deg/s through the whole arc at full speed;
+      imorules.com/IWW_PT5_CH15_2.html)
   delta_max_deg:
     value: 35
     assumed: >-
@@ -166,7 +189,8 @@ cases:
     changes:
       AR_m2:
         value: 6.5
-        source: "seed 002 Sec. 3 Option No. 2 ('2 rudder bladed fishtail rudder configuration has 6.5 m2 total rudder area')"
+        source: "seed 002 Sec. 3 Option 2"
+        note: "'2 rudder bladed fishtail rudder configuration has 6.5 m2 total rudder area'"
       n_rudders:
         value: 2
         source: "seed 002 Sec. 3 Option No. 2 ('the outermost blades are removed'), Table 2"
@@ -181,7 +205,8 @@ cases:
     changes:
       AR_m2:
         value: 7.5
-        source: "seed 002 Sec. 3 Option No. 2 ('3 bladed Jenckel-type rudder system, which has 7.5 m2 total rudder area')"
+        source: "seed 002 Sec. 3 Option 2"
+        note: "'3 bladed Jenckel-type rudder system, which has 7.5 m2 total rudder area'"
       n_rudders:
         value: 3
         source: "seed 002 Sec. 3 Option No. 2, Table 2"
@@ -196,6 +221,12 @@ cases:
       propeller:
         value: "Ship Studio pump propeller (rotor-stator)"
         source: "seed 002 Sec. 3 Option No. 3, Table 2"
+      propulsor:
+        value: "pump propeller"
+        source: "seed 002 Sec. 3 Option No. 3, Table 2"
+        note: >-
+          the propulsor model of ship kind inland: an ASSUMED characteristic, no data in the
+          seed (models/openwater.py pump_propeller_scenario)
     retrofit:
       - "propulsor: Ship Studio pump propeller (MoVeIT! D2.2), designed for equal thrust and torque to the original in 15-18 km/h; no geometry and no four-quadrant KT/KQ data in the seed (the paper extrapolated them from KT/KQ(J))"
       - "original 4-bladed conventional rudders"
@@ -357,3 +388,8 @@ fit:
   case: 1  # the case-1 calibration: `shipident fit herso1` fits case 1's trials
   free: [C_W_scale, c_lat, gamma_R, k_slip, kT_factor]
   kinds: [simulation]
+# built by the generic kind inland from the particulars above, in every case (docs/trial-files.md,
+# "The built-in ships are ship files"): every parameter is the kind's estimate or assumption
+model:
+  kind: inland
+  values: {}
