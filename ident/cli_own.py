@@ -132,8 +132,8 @@ trials:
 # steerable waterjets with reversing buckets, wind and wave drift: the seed-000 model family of
 # the built-in catamaran, built from the particulars below; every parameter not in
 # model.values is estimated or assumed, each with its source (`shipident params
-# my_jet.yaml`). hulls: 1 (a waterjet monohull) is not implemented yet. Schema:
-# docs/trial-files.md, "Your own ship".
+# my_jet.yaml`). A waterjet monohull (hulls: 1): `shipident ship template waterjet --hulls 1`.
+# Schema: docs/trial-files.md, "Your own ship".
 # Save as my_jet.yaml (name: must equal the file name), replace the example numbers (the seed
 # 000 catamaran, trialdata/catamaran.yaml, mostly assumed there) with your ship's.
 schema: 1
@@ -159,7 +159,8 @@ particulars:
   jet_nozzle_diameter_m: {value: 0.40, source: example}
   jet_deflection_max_deg: {value: 30, source: example}
 model:
-  hulls: 2              # 2: a catamaran (1, a monohull, is not implemented yet)
+  hulls: 2              # 2: a catamaran (1: a monohull, `ship template waterjet --hulls 1`)
+  # bow_thruster: {force_kN: 10.0, x_m: 14.0, source: "maker's data"}
   values: {}            # any parameter outright, by the names `shipident params` lists
 trials:
   - id: turn30
@@ -212,6 +213,11 @@ particulars:
   # CM: {value: 0.99, source: ...}        # midship-section coefficient (default 0.99)
   # CWP: {value: 0.93, source: ...}       # waterplane coefficient (default 0.93)
   # lcb_pct: {value: 1.0, source: ...}    # centre of buoyancy, % of L fwd (default 1.0)
+  # propulsor: {value: "nozzle propeller", source: ...}
+  #   (nozzle propeller: the Ka4-70 in nozzle 19A, the default | pump propeller: HERSO 1
+  #   case 5's assumed pump-propeller scenario)
+  # design_speed_km_h: {value: 18.0, source: ...}   # read before speed_km_h, speed_kn,
+  #   speed_m_s where the design speed is not the service speed (HERSO 1: 18 against 11)
 model:
   values: {}            # any parameter outright, by the names `shipident params` lists:
   # values:
@@ -220,6 +226,8 @@ model:
   # HR_m, rudder_rate_deg_s, delta_max_deg (give them in one place):
   # rudder: {type: "fishtail profile", blades: 4, area_m2: 10.08, height_m: 1.8,
   #          rate_deg_s: 4.0, max_deg: 35.0, source: "retrofit drawing"}
+  # a bow thruster of your own, in place of the assumed one (24 kN at 0.45 L forward):
+  # bow_thruster: {force_kN: 40.0, x_m: 38.0, source: "maker's data"}
 trials:
   - id: turn35
     manoeuvre: "turn:35"
@@ -229,6 +237,50 @@ trials:
 }
 
 
+#: `ship template waterjet --hulls 1`: a waterjet monohull
+MONOHULL_TEMPLATE = """\
+# A generic waterjet monohull (ship: waterjet, model.hulls: 1): the seed-000 catamaran model
+# family with one hull (Clarke's derivatives for the hull, amended with speed; the cross-flow
+# drag of its sections; shallow-water corrections), steerable waterjets with reversing buckets
+# on the centreline (n_jets: 1) or a symmetric pair (n_jets: 2, jet_separation_m apart), wind
+# and wave drift, built from the particulars below; every parameter not in model.values is
+# estimated or assumed, each with its source (`shipident params my_jet1.yaml`). Schema:
+# docs/trial-files.md, "Your own ship".
+# Save as my_jet1.yaml (name: must equal the file name), replace the example numbers (made up
+# for a 30 m fast patrol craft) with your ship's.
+schema: 1
+name: my_jet1
+ship: waterjet
+title: "My waterjet monohull (example numbers: a made-up 30 m fast craft)"
+sources:
+  example: made-up numbers of a 30 m waterjet craft (an example, not a real ship).
+length_unit: Lpp_m
+particulars:
+  # -- needed by ship: waterjet with hulls: 1 ---------------------------------------------
+  Lpp_m: {value: 30.0, source: example}
+  LOA_m: {value: 33.0, source: example}              # length over all (windage)
+  B_m: {value: 6.5, source: example}                 # beam of the hull
+  T_m: {value: 1.3, source: example}
+  displacement_t: {value: 100.0, source: example}
+  rho_kg_m3: {value: 1025.0, source: example}
+  speed_kn: {value: 25.0, source: example}           # service speed
+  n_jets: {value: 2, source: example}                # 1: on the centreline, 2: a pair
+  jet_separation_m: {value: 2.4, source: example}    # with 2 jets: nozzle to nozzle
+  rpm_max_rpm: {value: 2100, source: example}        # engine revolutions at full power
+  jet_nozzle_diameter_m: {value: 0.35, source: example}
+  jet_deflection_max_deg: {value: 30, source: example}
+model:
+  hulls: 1              # a monohull (2, the default: a catamaran, `ship template waterjet`)
+  values: {}            # any parameter outright, by the names `shipident params` lists
+  # bow_thruster: {force_kN: 10.0, x_m: 12.0, source: "maker's data"}
+trials:
+  - id: turn30
+    manoeuvre: "turn:30"
+  - id: zigzag20
+    manoeuvre: "zigzag:20/20"
+"""
+
+
 def register(sub, parser_class):
     """Add this module's subcommands to the subparsers `sub`."""
     ship = sub.add_parser("ship", help="own ships: a generic kind's trial-file template")
@@ -236,6 +288,8 @@ def register(sub, parser_class):
     ssub.required = True
     p = ssub.add_parser("template", help="print a commented trial file of a generic ship kind")
     p.add_argument("kind", help=f"the generic kind: {', '.join(GENERIC_KINDS)}")
+    p.add_argument("--hulls", type=int, choices=(1, 2), default=None,
+                   help="waterjet only: 2 a catamaran (the default), 1 a monohull")
     p.set_defaults(func=cmd_ship_template)
 
 
@@ -243,5 +297,7 @@ def cmd_ship_template(args):
     if args.kind not in TEMPLATES:
         raise UserError(f"ship template: unknown kind {args.kind!r} (known kinds: "
                         f"{', '.join(sorted(TEMPLATES))})")
-    print(TEMPLATES[args.kind], end="")
+    if args.hulls is not None and args.kind != "waterjet":
+        raise UserError(f"ship template: --hulls is for the kind 'waterjet', not {args.kind!r}")
+    print(MONOHULL_TEMPLATE if args.hulls == 1 else TEMPLATES[args.kind], end="")
     return 0

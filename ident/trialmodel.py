@@ -9,7 +9,7 @@ from .models.generic import (
     component_particulars,
     kind_spec,
 )
-from .models.generic_waterjet import WATERJET_HULLS, WATERJET_HULLS_IMPLEMENTED
+from .models.generic_waterjet import WATERJET_HULLS
 from .models.ships import BUILTIN_KINDS, known_ships
 
 
@@ -60,9 +60,6 @@ def validate_model(v, raw, ship, particulars):
         if raw["hulls"] not in WATERJET_HULLS or isinstance(raw["hulls"], bool):
             v.fail("model", "hulls", f"must be one of {WATERJET_HULLS}, got "
                    f"{short_repr(raw['hulls'])}")
-        if raw["hulls"] not in WATERJET_HULLS_IMPLEMENTED:
-            v.fail("model", "hulls", f"hulls: {raw['hulls']} is not implemented yet for ship "
-                   f"kind {ship!r} (implemented: hulls: 2, the seed-000 catamaran family)")
         model["hulls"] = raw["hulls"]
     components = spec.get("components", {})
     for key, (needed, optional) in components.items():
@@ -97,7 +94,9 @@ def validate_model(v, raw, ship, particulars):
                    if k in raw}}
     propeller = model.get("propeller")
     extra = spec["by_propeller"].get(propeller, ())
-    for name in list(spec["required"]) + list(extra):
+    # the particulars a hull count needs (ship: waterjet, hulls: 1 has no demihulls)
+    required = spec.get("by_hulls", {}).get(model.get("hulls"), spec["required"])
+    for name in list(required) + list(extra):
         if name not in particulars:
             why = f" with model.propeller {propeller}" if name in extra else ""
             v.fail("particulars", name, f"is required by ship kind {ship!r}{why}")

@@ -360,7 +360,8 @@ class CatamaranHull(Component):
 
     name = "hull"
 
-    def __init__(self, hull_spacing, speed_dependent=(), fn_ref=None, speed_form="polynomial"):
+    def __init__(self, hull_spacing, speed_dependent=(), fn_ref=None, speed_form="polynomial",
+                 n_hulls=2):
         if speed_form not in SPEED_FORMS:
             raise ValueError(f"CatamaranHull: speed_form must be one of {SPEED_FORMS}")
         self.speed_form = speed_form
@@ -369,9 +370,14 @@ class CatamaranHull(Component):
             raise ValueError(f"CatamaranHull: cannot make these speed dependent: {unknown}")
         if speed_dependent and fn_ref is None:
             raise ValueError("CatamaranHull: speed-dependent parameters need fn_ref")
-        if not hull_spacing > 0:
-            raise ValueError(f"CatamaranHull: hull_spacing must be positive, got {hull_spacing}")
-        self.s = float(hull_spacing)
+        if n_hulls not in (1, 2):
+            raise ValueError(f"CatamaranHull: n_hulls must be 1 or 2, got {n_hulls}")
+        if not (hull_spacing > 0 if n_hulls == 2 else hull_spacing == 0):
+            raise ValueError(f"CatamaranHull: hull_spacing must be positive for two hulls and 0 "
+                             f"for one, got {hull_spacing}")
+        self.s, self.n_hulls = float(hull_spacing), int(n_hulls)
+        # one hull on the centreline, or two at -s/2, +s/2 (port first)
+        self.offsets = (0.0,) if n_hulls == 1 else (-0.5 * self.s, 0.5 * self.s)
         self.speed_dependent, self.fn_ref = tuple(speed_dependent), fn_ref
         self.requires = HULL_PARAMS + tuple(f"{n}_fn{i}" for n in self.speed_dependent
                                             for i in (1, 2))
@@ -392,13 +398,15 @@ class CatamaranHull(Component):
             return self._coef(ctx, name)
 
         X_R = N_R = 0
-        for y in (-0.5 * self.s, 0.5 * self.s):
+        share = 1.0 / self.n_hulls  # each hull's part of R'_0 (0.5 for two: exact)
+        for y in self.offsets:
             u_k = u - y * r
-            R_k = 0.5 * p["R_0"] * q * (u_k**2 + w**2) * u_k / ca.sqrt(u_k**2 + eps**2)
+            R_k = share * p["R_0"] * q * (u_k**2 + w**2) * u_k / ca.sqrt(u_k**2 + eps**2)
             X_R, N_R = X_R - R_k, N_R + y * R_k
         I_Y, I_N = E.cross_flow_integrals(w, r, L, eps, CF_STRIPS)
-        Y_cf = -rho * d * p["C_cf"] * I_Y  # 2 demihulls x (rho/2) d C_cf
-        N_cf = -rho * d * p["C_cf"] * I_N
+        cf = 0.5 * self.n_hulls * rho  # n hulls x (rho/2) d C_cf (rho itself for two: exact)
+        Y_cf = -cf * d * p["C_cf"] * I_Y
+        N_cf = -cf * d * p["C_cf"] * I_N
         X_H = X_R + q * (p["X_vv"] * w**2 + p["X_vr"] * w * rL + p["X_rr"] * rL**2)
         Y_H = q * (k("Y_v") * w * U + k("Y_r") * rL * U) + Y_cf
         N_H = q * L * (k("N_v") * w * U + k("N_r") * rL * U) + N_cf + N_R
@@ -489,13 +497,18 @@ def catamaran_lateral_parameters(L, b, d, Cb, mx_prime, clarke_masses, C_cf, whe
 
 # -- parameters -------------------------------------------------------------------------------
 
-def _dims(particular):
-    """Masses and hull-form numbers from the trial file (SI)."""
+def _dims(particular, hulls=2):
+    """Masses and hull-form numbers from the trial file (SI); `hulls` 1: a monohull, its own
+    beam B_m and block coefficient, no separation."""
     L, d, rho = particular("Lpp_m"), particular("T_m"), particular("rho_kg_m3")
     mass = particular("displacement_t") * 1000.0
     vol = mass / rho
-    b, sep = particular("B_demi_m"), particular("demihull_separation_m")
-    Cb = vol / 2 / (L * b * d)  # demihull block coefficient (the trial file's 0.48)
+    if hulls == 1:
+        b, sep = particular("B_m"), 0.0
+        Cb = vol / (L * b * d)
+    else:
+        b, sep = particular("B_demi_m"), particular("demihull_separation_m")
+        Cb = vol / 2 / (L * b * d)  # demihull block coefficient (the trial file's 0.48)
     return {"L": L, "d": d, "rho": rho, "mass": mass, "vol": vol, "b": b, "sep": sep, "Cb": Cb,
             "B": particular("B_m"), "L_oa": particular("LOA_m")}
 
@@ -610,7 +623,7 @@ def depth_validity(ship, U, depth):
 
 
 def build_catamaran(data: ShipData, speed_form: str = SPEED_FORM, params=None,
-                    citations=CITATIONS) -> Ship:
+                    citations=CITATIONS, hulls=2, extra_components=()) -> Ship:
     """The seed 000 catamaran (see the module docstring) from its particulars. No cases.
 
     Parameters
@@ -629,16 +642,22 @@ def build_catamaran(data: ShipData, speed_form: str = SPEED_FORM, params=None,
         `model.values`.
     citations : sequence of str, optional
         The model's references, for reports.
+    hulls : int, optional
+        2 (the catamaran) or 1: a waterjet monohull of beam B_m (no B_demi_m,
+        demihull_separation_m), with `params` of shipident.models.generic_waterjet.
+    extra_components : sequence of Component, optional
+        Added after the wave drift (a bow thruster of `model.bow_thruster`); their
+        parameters must be in `params`.
 
     Returns
     -------
     Ship
-        Two demihulls in shallow water, two steerable waterjets with reversing buckets, wind
-        and wave drift; valid astern.
+        Two demihulls (or one hull) in shallow water, steerable waterjets with reversing
+        buckets, wind and wave drift; valid astern.
     """
     name, case = data.name, data.case
     particular = data.__getitem__
-    g = _dims(particular)
+    g = _dims(particular, hulls)
     if params is None:
         params = catamaran_parameters(particular, data.where or TRIAL_FILE)
     U_service = particular("speed_kn") * KNOT
@@ -647,10 +666,11 @@ def build_catamaran(data: ShipData, speed_form: str = SPEED_FORM, params=None,
     const = {"L": g["L"], "d": g["d"], "rho": g["rho"], "mass": g["mass"], "Fn_ref": Fn_ref,
              **smoothing_widths(g["L"], particular("jet_nozzle_diameter_m"))}
     hull = ShallowWaterHull(CatamaranHull(g["sep"], speed_dependent=SPEED_DEPENDENT,
-                                          fn_ref=Fn_ref, speed_form=speed_form),
+                                          fn_ref=Fn_ref, speed_form=speed_form, n_hulls=hulls),
                             B=g["b"], Cb=g["Cb"])
     components = [hull, CatamaranWaterjets(n_jets, helm=True),
-                  IsherwoodWind(B=g["B"], L_oa=g["L_oa"]), WaveDrift(B=g["B"])]
+                  IsherwoodWind(B=g["B"], L_oa=g["L_oa"]), WaveDrift(B=g["B"]),
+                  *extra_components]
     operation = WaterjetOperation(n_jets, particular("rpm_max_rpm"),
                                   source=f"{data.where or TRIAL_FILE} rpm_max_rpm")
     slew = params["jet_slew_rate"].value

@@ -67,7 +67,10 @@ COMPONENTS = {
     "mmg": {"bow_thruster": (("force_kN", "x_m"), ("source",)),
             "rudder": (("area_m2", "span_m", "rate_deg_s", "max_deg"), ("source",))},
     "inland": {"rudder": (("type", "blades", "area_m2", "height_m", "rate_deg_s", "max_deg"),
-                          ("source",))},
+                          ("source",)),
+               "bow_thruster": (("force_kN", "x_m"), ("source",))},
+    "twin_screw": {"bow_thruster": (("force_kN", "x_m"), ("source",))},
+    "waterjet": {"bow_thruster": (("force_kN", "x_m"), ("source",))},
 }
 #: a `rudder:` component's particulars are the ship's rudder particulars, written in one
 #: place: kind -> {component particular: ship particular}
@@ -182,9 +185,11 @@ def kind_spec(kind: str) -> dict:
         from .generic_twin import TWIN_MODEL_KEYS, TWIN_REQUIRED, twin_parameter_names
 
         return {"keys": TWIN_MODEL_KEYS, "defaults": {}, "names": twin_parameter_names(),
+                "components": COMPONENTS["twin_screw"],
                 "required": TWIN_REQUIRED, "either": (), "by_propeller": {}}
     if kind == "waterjet":
         from .generic_waterjet import (
+            MONOHULL_REQUIRED,
             WATERJET_MODEL_KEYS,
             WATERJET_REQUIRED,
             waterjet_parameter_names,
@@ -192,6 +197,7 @@ def kind_spec(kind: str) -> dict:
 
         return {"keys": WATERJET_MODEL_KEYS, "defaults": {"hulls": 2},
                 "names": waterjet_parameter_names(), "required": WATERJET_REQUIRED,
+                "components": COMPONENTS["waterjet"], "by_hulls": {1: MONOHULL_REQUIRED},
                 "either": (), "by_propeller": {}}
     return {"keys": MODEL_KEYS, "defaults": MODEL_DEFAULTS, "names": mmg_parameter_names(),
             "components": COMPONENTS["mmg"],

@@ -17,7 +17,8 @@ from functools import lru_cache
 
 from shipident.errors import UserError
 
-from .generic import apply_values, check_required
+from .generic import apply_values, bow_thruster_component, check_required
+from .propulsors import BowThruster
 from .roro import CITATIONS, RUDDER_RATE_DEG_S, assemble_roro, roro_parameters
 from .shipdata import ShipData
 
@@ -27,7 +28,7 @@ TWIN_REQUIRED = ("Lpp_m", "B_m", "T_m", "volume_m3", "rho_kg_m3", "speed_kn", "p
 #: read when given: the rudder rate (default RUDDER_RATE_DEG_S, SOLAS' minimum) and n_shafts
 #: (must be 2)
 TWIN_OPTIONAL = ("rudder_rate_deg_s", "n_shafts")
-TWIN_MODEL_KEYS = ("values",)
+TWIN_MODEL_KEYS = ("values", "bow_thruster")
 
 #: roro2's particulars (trialdata/roro2.yaml), only to list the kind's parameter names
 _NAMES_PARTICULARS = {"Lpp_m": 182.39, "B_m": 26.0, "T_m": 5.7, "volume_m3": 15000.0,
@@ -66,7 +67,7 @@ def build_twin_screw(data: ShipData):
     ----------
     data : ShipData
         Particulars TWIN_REQUIRED, any of TWIN_OPTIONAL; `model` {values: {name: {value,
-        source}}}.
+        source}}, bow_thruster: {force_kN, x_m, source} (optional)}.
 
     Returns
     -------
@@ -74,8 +75,12 @@ def build_twin_screw(data: ShipData):
     """
     params, f, data2 = twin_parts(data)
     params = apply_values(params, data, origin_of=lambda p: _origin(p, data.where))
+    extra = []
+    bt = (data.model or {}).get("bow_thruster")
+    if bt:
+        params, extra = bow_thruster_component(params, bt, data.where), [BowThruster()]
     rate = float(data["rudder_rate_deg_s"]) if "rudder_rate_deg_s" in data else RUDDER_RATE_DEG_S
-    ship = assemble_roro(data2, params, f, math.radians(rate), CITATIONS)
+    ship = assemble_roro(data2, params, f, math.radians(rate), CITATIONS, extra)
     cp = f["hull"].prismatic
     ship.validity = ([] if 0.55 <= cp <= 0.85 else
                      [f"outside the range of Holtrop & Mennen 1982: C_P = {cp:.3g} not in "

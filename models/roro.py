@@ -475,12 +475,14 @@ def build_roro(data: ShipData) -> Ship:
     return assemble_roro(data, params, f, math.radians(RUDDER_RATE_DEG_S))
 
 
-def assemble_roro(data: ShipData, params, f, rudder_rate, citations=CITATIONS) -> Ship:
+def assemble_roro(data: ShipData, params, f, rudder_rate, citations=CITATIONS,
+                  extra_components=()) -> Ship:
     """The one path from a ferry's parameters to a right-hand side (MMG hull, seed 001's
     plant, blade-element CPP(s), MMG rudder(s)), for `roro1`, `roro2` and the generic
     `ship: twin_screw` (shipident.models.generic_twin). `f` is `roro_prior`'s dict,
     rudder_rate (rad/s) the default rudder rate. Particulars read: Z_blades, AEA0, PD,
-    crash_stop_program, delta_max_deg."""
+    crash_stop_program, delta_max_deg. `extra_components` (a bow thruster of the file's
+    `model.bow_thruster`) follow the rudders; their parameters must be in `params`."""
     particular = data.__getitem__
     shafts = f["shafts"]
     char = BladeElementCPP(particular("Z_blades"), particular("AEA0"), particular("PD"))
@@ -488,7 +490,7 @@ def assemble_roro(data: ShipData, params, f, rudder_rate, citations=CITATIONS) -
     components = [MmgHull(), Plant(shafts, mode),
                   ShaftPropellers(char, n_shafts=shafts, cpp=True, pitch_servo=False,
                                   mmg_wake=shafts == 1, oblique_inflow=shafts == 2),
-                  MmgRudder()]
+                  MmgRudder(), *extra_components]
     const = {"L": f["L"], "d": f["d"], "rho": f["rho"], "mass": f["mass"],
              **smoothing_widths(f["L"], f["D"])}
     csp_default = str(particular("crash_stop_program")).strip().lower() == "fitted"

@@ -268,7 +268,7 @@ CAT_FORM_FACTOR = 0.2
 CAT_C_R = 0.004
 
 
-def catamaran_prior(particular, t=0.0, w=0.10):
+def catamaran_prior(particular, t=0.0, w=0.10, hulls=2):
     """The numbers behind the seed 000 catamaran's waterjet prior, from its trial file.
 
     `particular(name)` reads trialdata/catamaran.yaml (Lpp_m, T_m, displacement_t,
@@ -281,6 +281,9 @@ def catamaran_prior(particular, t=0.0, w=0.10):
     series chart was available here). The flow coefficient is then chosen so that all jets
     at rpm_max give that resistance at that speed: n_jets (1 - t) T_G = R.
 
+    `hulls` 1: one hull of the whole displacement (the generic waterjet monohull), with the
+    same assumed 1 + k and C_R.
+
     Returns a dict: U (m/s), Fn, S (m2, both hulls), C_F, R (N), R_0 (= R / ((rho/2) L d U^2),
     the MMG resistance coefficient for the hull at that speed), T_G (N per jet), Q (m3/s per
     jet), flow_coef (m3/s/rpm), V_j (m/s), jet_power (W per jet).
@@ -292,7 +295,7 @@ def catamaran_prior(particular, t=0.0, w=0.10):
     U = particular("speed_kn") * KNOT
     rpm = particular("rpm_max_rpm")
     A_n = math.pi / 4 * particular("jet_nozzle_diameter_m") ** 2
-    S = 2 * wetted_surface_mumford(L, d, vol / 2)
+    S = hulls * wetted_surface_mumford(L, d, vol / hulls)
     R = float(ittc_resistance(U, L, S, rho, NU_SEA, CAT_FORM_FACTOR, CAT_C_R))
     T_G = R / (n_jets * (1 - t))
     Q = flow_for_thrust(T_G, U, A_n, w, rho)

@@ -1,5 +1,6 @@
 """The generic kind `ship: waterjet` (hulls: 2; docs/trial-files.md "Your own ship"): the seed-000
-catamaran model family from a file's own particulars, by the builder of the built-in catamaran."""
+catamaran model family from a file's own particulars, by the builder of the built-in catamaran
+(hulls: 1, the monohull: tests/test_waterjet_monohull.py)."""
 
 import numpy as np
 import pytest
@@ -40,7 +41,6 @@ def test_template_ship_is_the_catamaran(tmp_path):
 
 
 @pytest.mark.parametrize("what, replace, words", [
-    ("monohull", {"  hulls: 2 ": "  hulls: 1 "}, ["hulls: 1 is not implemented", "hulls: 2"]),
     ("three hulls", {"  hulls: 2 ": "  hulls: 3 "}, ["'hulls'", "(1, 2)"]),
     ("missing particular", {"  B_demi_m: {value: 2.8, source: example}": ""},
      ["'B_demi_m'", "'waterjet'"]),

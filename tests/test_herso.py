@@ -1,4 +1,5 @@
-"""models/herso.py: the built-in ship herso1 (seed 002, MV HERSO 1) in its five cases.
+"""models/herso.py: the built-in ship herso1 (seed 002, MV HERSO 1) in its five cases, built
+by the generic kind inland from its trial file (trialdata/herso1.yaml, model.kind inland).
 
 Checks the contract (every case builds, every trial of trialdata/herso1.yaml simulates, case
 changes as the seed describes them, registration through load_ship), the physics that can be
@@ -18,9 +19,6 @@ from scipy.optimize import brentq
 import shipident.models.ships
 from shipident.errors import UserError
 from shipident.models.herso import (
-    BUILDERS,
-    RUDDER_HEIGHT,
-    build_herso1,
     kq_quadratic,
     power_limited_revolutions,
     top_speed,
@@ -56,8 +54,9 @@ def state(ship, u=0.0, v=0.0, r=0.0, delta=0.0):
 # -- building and the cases ----------------------------------------------------------------
 
 def test_registered_builder_and_load_ship():
-    assert BUILDERS == {"herso1": build_herso1}
-    assert shipident.models.ships._BUILDERS["herso1"] is build_herso1
+    # no builder of its own: the generic kind inland builds it from its trial file
+    assert shipident.models.ships.BUILTIN_KINDS["herso1"] == "inland"
+    assert load_trialset("herso1").model["kind"] == "inland"
     ship = load_ship("herso1", case=3)
     assert ship.name == "herso1" and ship.case == 3
     assert ship.params["A_R"].value == 6.5
@@ -122,7 +121,7 @@ def test_rudder_areas_and_types_of_the_seed(ships):
     # fishtail and Jenckel rudders keep lift to a larger angle than the conventional profile
     stall = {c: ships[c].params["rudder_alpha_stall"].value for c in ships}
     assert stall[3] > stall[1] and stall[4] > stall[1]
-    assert RUDDER_HEIGHT < ships[1].const["d"]
+    assert ships[1].particulars["HR_m"] < ships[1].const["d"]
 
 
 # -- every trial ---------------------------------------------------------------------------

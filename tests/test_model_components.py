@@ -160,3 +160,41 @@ def test_rudder_given_twice_or_incomplete_is_one_line(tmp_path, capsys):
     assert main(["params", str(path)]) == 1
     err = capsys.readouterr().err.strip()
     assert "'height_m'" in err and "\n" not in err, err
+
+
+def _template_with_thruster(kind, tmp_path, bt=None, hulls=2):
+    """The template of `kind` (the waterjet monohull's with hulls=1) with a bow thruster `bt`
+    in its model: section (none without)."""
+    from shipident.cli_own import MONOHULL_TEMPLATE
+
+    doc = yaml.safe_load(MONOHULL_TEMPLATE if hulls == 1 else TEMPLATES[kind])
+    if bt is not None:
+        doc["model"]["bow_thruster"] = bt
+    doc["name"] = "own"
+    tmp_path.mkdir()
+    return ship_for(load_trialset(str(_file(tmp_path, yaml.safe_dump(doc)))))
+
+
+@pytest.mark.parametrize("kind, hulls", [("twin_screw", 2), ("waterjet", 2), ("waterjet", 1),
+                                         ("inland", 2)])
+def test_bow_thruster_on_every_kind(tmp_path, kind, hulls):
+    """The same component (BowThruster, the same particulars) on twin_screw, waterjet (either
+    hull count) and inland, where it replaces the assumed one: listed by params, and it turns
+    the ship at rest the way it pushes, port and starboard alike."""
+    bt = {"force_kN": 50.0, "x_m": 20.0, "source": "a test"}
+    base = _template_with_thruster(kind, tmp_path / "a", hulls=hulls)
+    ship = _template_with_thruster(kind, tmp_path / "b", bt, hulls=hulls)
+    names = ("BT_T_max", "x_BT", "BT_f_inf", "BT_u_ref")
+    if kind == "inland":  # the assumed 24 kN thruster is replaced, not doubled
+        assert base.params["BT_T_max"].value == 24e3 and ship.params.names == base.params.names
+    else:
+        assert not set(names) & set(base.params.names)
+        assert ship.params.names == base.params.names + names
+    assert ship.params["BT_T_max"].value == 50e3 and ship.params["x_BT"].value == 20.0
+    assert ship.params["x_BT"].source == "a test" and "bow_thruster" in ship.control_names
+    assert all(ship.params[p.name].value == p.value for p in base.params
+               if p.name not in names)
+    starboard, port = _turn_at_rest(ship, 1.0, 20.0), _turn_at_rest(ship, -1.0, 20.0)
+    assert starboard > math.radians(0.1) and port == pytest.approx(-starboard, rel=1e-6)
+    # the thruster alone turns it: with the control at 0 the heading stays
+    assert abs(_turn_at_rest(ship, 0.0, 20.0)) < 1e-12
