@@ -43,9 +43,11 @@ KNOT = 1852.0 / 3600.0
 INLAND_REQUIRED = ("Lpp_m", "B_m", "T_m", "displacement_t", "rho_kg_m3", "Cb", "Dp_m", "PD",
                    "Z_blades", "AR_m2", "n_rudders", "rudder_type", "HR_m", "rpm_max_rpm",
                    "power_kW", "delta_max_deg", "rudder_rate_deg_s")
-#: the service speed, read in this order: a design speed where it is not the service speed
+#: the service speed: one of these is needed
+INLAND_EITHER = (("speed_km_h", "speed_kn", "speed_m_s", "design_speed_km_h"),)
+#: the order they are read in: a design speed first, where it is not the service speed
 #: (HERSO 1: 18 km/h solo, seed 002 Sec. 5, against the 11 km/h of Table 1 pushing a barge)
-INLAND_EITHER = (("design_speed_km_h", "speed_m_s", "speed_kn", "speed_km_h"),)
+SPEED_ORDER = ("design_speed_km_h", "speed_m_s", "speed_kn", "speed_km_h")
 #: read when given: waterline length, centre of gravity, the hull form of herso_hull and the
 #: propulsor (PROPULSORS, default the first)
 INLAND_OPTIONAL = ("LWL_m", "xG_m", "CM", "CWP", "lcb_pct", "propulsor")
@@ -69,7 +71,7 @@ _SPEED_UNITS = {"design_speed_km_h": (KMH, "km/h"), "speed_m_s": (1.0, "m/s"),
 
 def _speed(data):
     """The service speed (m/s) and where it comes from: "SOURCE, VALUE UNIT"."""
-    name = next(k for k in INLAND_EITHER[0] if k in data)
+    name = next(k for k in SPEED_ORDER if k in data)
     factor, unit = _SPEED_UNITS[name]
     value = float(data[name])
     source = data.sources.get(name, f"{data.where} particular {name}")

@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+import yaml
 
 from shipident.cli import main
 from shipident.cli_own import TEMPLATES
@@ -68,6 +69,9 @@ BAD = [
     ("missing particular", {}, ("HR_m",), ["'HR_m'", "'inland'"]),
     ("unknown rudder type", {'"conventional profile", source': '"spade", source'}, (),
      ["'spade'", "fishtail profile"]),
+    ("unknown propulsor", {"  # propulsor: {value: \"nozzle propeller\", source: ...}":
+                           "  propulsor: {value: \"voith schneider\", source: a test}"}, (),
+     ["'voith schneider'", "pump propeller"]),
     ("mmg key", {"  values: {}": "  hull: kijima"}, (), ["'hull'", "values"]),
     ("unknown parameter", {"  values: {}": "  values: {N_r: -0.05}"}, (),
      ["'N_r'", "c_lat"]),
@@ -90,3 +94,30 @@ def test_params_of_an_inland_file(capsys, tmp_path):
     rec = json.loads(out)
     assert rec["ship"] == "inland" and rec["P_max"]["origin"] == "given"
     assert rec["P_max"]["value"] == 780e3
+
+
+def test_cases_of_an_inland_file_are_built_by_the_kind(tmp_path):
+    """A file of the kind with cases: each case's changes are particulars (here case 2 the
+    pump propeller of HERSO 1's case 5), the sources name the case, and the case is HERSO 1's
+    case 5 (the template's numbers are case 1's): the same parameter values and metrics."""
+    doc = yaml.safe_load(TEMPLATES["inland"])
+    doc["name"] = "cased"
+    # a case changes particulars the file has (trials.py)
+    doc["particulars"]["propulsor"] = {"value": "nozzle propeller", "source": "a test"}
+    doc["cases"] = {1: {"title": "as built", "changes": {}},
+                    2: {"title": "pump propeller", "changes": {
+                        "propulsor": {"value": "pump propeller", "source": "a test"}}}}
+    for k, trial in enumerate(doc["trials"]):
+        trial["case"] = 1 + k % 2
+    path = tmp_path / "cased.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    ts = load_trialset(path)
+    one, two = ship_for(ts, 1), ship_for(ts, 2)
+    assert (one.case, two.case) == (1, 2) and "case 2: pump propeller" in two.title
+    assert f"{path} case 2 particular AR_m2" in two.params["A_R"].source
+    herso = load_ship("herso1", 5)
+    assert np.array_equal(two.params.values, herso.params.values)
+    assert np.array_equal(one.params.values, two.params.values)  # the characteristic differs
+    run1500 = "straightrun:1500"
+    assert simulate(two, run1500).metrics == simulate(herso, run1500).metrics  # bit for bit
+    assert simulate(one, run1500).metrics != simulate(two, run1500).metrics
