@@ -120,6 +120,7 @@ particulars:
   # n_shafts: {value: 2, source: ...}               # must be 2
 model:
   values: {}            # any parameter outright, by the names `shipident params` lists
+  # bow_thruster: {force_kN: 150.0, x_m: 80.0, source: "maker's data"}
 trials:
   - id: turn35
     manoeuvre: "turn:35"
