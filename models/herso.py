@@ -76,7 +76,6 @@ from .resistance import NU_FRESH_15C, HoltropHull, holtrop_mennen_1982, ittc57_c
 from .ship import Component, Ship
 from .shipdata import ShipData
 
-KMH = 1.0 / 3.6
 SEED = "seed 002"
 
 # the seed paper and Holtrop & Mennen, as in shipident.models.inland
