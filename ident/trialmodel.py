@@ -4,6 +4,7 @@
 from .errors import short_repr
 from .models.estimates import HULL_ESTIMATES, PROPELLER_ESTIMATES
 from .models.generic import (
+    CHOICES,
     GENERIC_KINDS,
     TEXT_PARTICULARS,
     component_particulars,
@@ -50,7 +51,8 @@ def validate_model(v, raw, ship, particulars):
         v.fail("model", None, f"unknown keys {short_repr(unknown)} (known for ship kind "
                f"{ship!r}: {', '.join(spec['keys'])})")
     model = dict(spec["defaults"])
-    for key, known in (("hull", HULL_ESTIMATES), ("propeller", PROPELLER_ESTIMATES)):
+    for key, known in (("hull", spec.get("hulls", HULL_ESTIMATES)),
+                       ("propeller", PROPELLER_ESTIMATES)):
         if key in spec["keys"] and raw.get(key) is not None:
             if raw[key] not in known:
                 v.fail("model", key, f"unknown {key} {short_repr(raw[key])} (known: "
@@ -70,10 +72,14 @@ def validate_model(v, raw, ship, particulars):
             model[key] = _component(v, raw[key], key, needed, optional, components)
     given = component_particulars(ship, model)
     for name in sorted(set(given) & set(particulars)):
-        v.fail("model", "rudder", f"gives particular {name!r}, which particulars gives too "
+        comp = "rudder" if name in component_particulars(ship, {"rudder": model.get("rudder")}) \
+            else "plant"
+        v.fail("model", comp, f"gives particular {name!r}, which particulars gives too "
                "(give it in one place)")
     particulars = {**dict.fromkeys(given), **particulars}
-    names = spec["names"]
+    # a plant (ship: mmg) changes the parameters and, with hull seed001, the particulars needed
+    plant = spec.get("with_plant") if model.get("plant") else None
+    names = plant["names"] if plant else spec["names"]
     values = {}
     for name, entry in v.mapping(raw.get("values") or {}, "model", "values").items():
         fld = f"values.{name}"
@@ -97,11 +103,20 @@ def validate_model(v, raw, ship, particulars):
                    if k in raw}}
     propeller = model.get("propeller")
     extra = spec["by_propeller"].get(propeller, ())
-    for name in list(spec["required"]) + list(extra):
+    required, either = spec["required"], spec["either"]
+    if plant:
+        if propeller == plant["no_propeller"]:
+            v.fail("model", "plant", f"the plant's controllable-pitch propeller is a B-series "
+                   f"blade (model.propeller b_series), not {propeller}")
+        required = plant["required_by_hull"].get(model.get("hull"), plant["required"])
+        either = () if model.get("hull") in plant["required_by_hull"] else either
+    elif model.get("hull") in set(spec.get("hulls", ())) - set(HULL_ESTIMATES):
+        v.fail("model", "hull", f"hull {model['hull']} needs a plant (model.plant)")
+    for name in list(required) + list(extra):
         if name not in particulars:
             why = f" with model.propeller {propeller}" if name in extra else ""
             v.fail("particulars", name, f"is required by ship kind {ship!r}{why}")
-    for group in spec["either"]:
+    for group in either:
         if not any(k in particulars for k in group):
             v.fail("particulars", group[0], f"one of {', '.join(group)} is required by ship "
                    f"kind {ship!r}")
@@ -129,6 +144,17 @@ def _component(v, raw, key, needed, optional, components):
                    f"(particulars: {', '.join(known)})")
         out[name] = (v.text(raw[name], "model", f"{key}.{name}") if name in TEXT_PARTICULARS
                      else v.number(raw[name], "model", f"{key}.{name}"))
+    for name in optional:
+        if name in raw and name != "source":
+            out[name] = (v.text(raw[name], "model", f"{key}.{name}") if name in TEXT_PARTICULARS
+                         else v.number(raw[name], "model", f"{key}.{name}"))
+    for name, choices in CHOICES.items():
+        if name in out and key == "plant" and out[name] not in choices:
+            v.fail("model", f"{key}.{name}", f"must be one of {', '.join(choices)}, got "
+                   f"{short_repr(out[name])}")
+    for name in ("power_kW", "rpm"):
+        if key == "plant" and out[name] <= 0:
+            v.fail("model", f"{key}.{name}", f"must be positive, got {out[name]:g}")
     if out.get("force_kN", 1.0) <= 0:
         v.fail("model", f"{key}.force_kN", f"must be positive, got {out['force_kN']:g}")
     if "source" in raw:

@@ -36,6 +36,7 @@ from .estimates import (
 )
 from .parameters import ParameterSet
 from .propulsors import BowThruster, bow_thruster_parameters
+from .roro import default_mode
 from .ship import Ship
 from .shipdata import ShipData
 from .ships import CITATIONS, KNOT, assemble_mmg, kvlcc2_parameters
@@ -60,12 +61,18 @@ MMG_OPTIONAL = HOLTROP_PARTICULARS
 #: them (the servo lag tau_R), never estimated
 FROM_PARTICULARS = ("x_G", "D_P", "eta", "A_R", "tau_R")
 #: the keys of a file's `model:` section for `ship: mmg`, and their defaults
-MODEL_KEYS = ("hull", "propeller", "values", "bow_thruster", "rudder")
+MODEL_KEYS = ("hull", "propeller", "values", "bow_thruster", "rudder", "plant")
 #: the components a file's `model:` may add or describe, with their particulars (required,
 #: optional): kind -> {component: (required, optional)}
+#: seed 001's propulsion plant (shipident.models.generic_plant): engine 2-stroke | 4-stroke,
+#: rated power per shaft (kW) and shaft speed (rpm); control combinator | constant_rev,
+#: crash_stop_program fitted | none
+PLANT_COMPONENT = (("engine", "power_kW", "rpm"), ("control", "crash_stop_program", "source"))
 COMPONENTS = {
     "mmg": {"bow_thruster": (("force_kN", "x_m"), ("source",)),
-            "rudder": (("area_m2", "span_m", "rate_deg_s", "max_deg"), ("source",))},
+            "rudder": (("area_m2", "span_m", "rate_deg_s", "max_deg"), ("source",)),
+            "plant": PLANT_COMPONENT},
+    "twin_screw": {"plant": PLANT_COMPONENT},
     "inland": {"rudder": (("type", "blades", "area_m2", "height_m", "rate_deg_s", "max_deg"),
                           ("source",))},
 }
@@ -77,16 +84,32 @@ RUDDER_PARTICULARS = {
     "inland": {"type": "rudder_type", "blades": "n_rudders", "area_m2": "AR_m2",
                "height_m": "HR_m", "rate_deg_s": "rudder_rate_deg_s", "max_deg": "delta_max_deg"},
 }
-#: component particulars that are texts (every other one is a number)
-TEXT_PARTICULARS = ("type", "source")
+#: a `plant:` component's particulars are the ship particulars seed 001's plant reads (those
+#: `ship: twin_screw` takes from `particulars:` for compatibility); plant_control is read only
+#: when given (default: the combinator on one shaft, constant revolutions on two)
+PLANT_PARTICULARS = {"engine": "propulsion", "power_kW": "power_kW", "rpm": "rpm_max_rpm",
+                     "crash_stop_program": "crash_stop_program", "control": "plant_control"}
+#: component particulars that are texts (every other one is a number), and the choices of
+#: those that have a fixed set
+TEXT_PARTICULARS = ("type", "source", "engine", "control", "crash_stop_program")
+CHOICES = {"engine": ("2-stroke", "4-stroke"), "control": ("combinator", "constant_rev"),
+           "crash_stop_program": ("fitted", "none")}
 
 
 def component_particulars(kind: str, model) -> dict:
-    """The ship particulars a `model.rudder` component gives ({} without one): {ship
-    particular: value}, e.g. {AR_m2: 10.0} from rudder: {area_m2: 10.0}."""
-    rudder = (model or {}).get("rudder") or {}
-    return {ship_name: rudder[name] for name, ship_name in RUDDER_PARTICULARS.get(kind, {}).items()
-            if name in rudder}
+    """The ship particulars a `model.rudder` or `model.plant` component gives ({} without
+    one): {ship particular: value}, e.g. {AR_m2: 10.0} from rudder: {area_m2: 10.0}; a plant
+    without `crash_stop_program` has none ("none")."""
+    model = model or {}
+    out = {}
+    for key, names in (("rudder", RUDDER_PARTICULARS.get(kind, {})),
+                       ("plant", PLANT_PARTICULARS if "plant" in COMPONENTS.get(kind, {})
+                        else {})):
+        comp = model.get(key) or {}
+        out.update({ship_name: comp[name] for name, ship_name in names.items() if name in comp})
+        if key == "plant" and comp and "crash_stop_program" not in comp:
+            out["crash_stop_program"] = "none"
+    return out
 MODEL_DEFAULTS = {"hull": "kijima", "propeller": "b_series"}
 
 GENERIC_CITATIONS = CITATIONS + (
@@ -105,6 +128,13 @@ def mmg_parameter_names() -> tuple:
     data = ShipData(name="mmg", title="", particulars={"Dp_m": 1.0, "HR_m": 1.0, "AR_m2": 1.0,
                                                        "xG_m": 0.0})
     return kvlcc2_parameters("", data.__getitem__, 1.0, 1.0).names
+
+
+def plant_control(data: ShipData, shafts: int) -> str:
+    """The plant's control of a ship with seed 001's plant: the `plant:` component's `control`
+    (the particular plant_control) when given, else seed 001's for `shafts`
+    (shipident.models.roro.default_mode)."""
+    return data["plant_control"] if "plant_control" in data else default_mode(shafts)
 
 
 def check_required(data: ShipData, kind: str, required, either=()) -> None:
@@ -182,6 +212,7 @@ def kind_spec(kind: str) -> dict:
         from .generic_twin import TWIN_MODEL_KEYS, TWIN_REQUIRED, twin_parameter_names
 
         return {"keys": TWIN_MODEL_KEYS, "defaults": {}, "names": twin_parameter_names(),
+                "components": COMPONENTS["twin_screw"],
                 "required": TWIN_REQUIRED, "either": (), "by_propeller": {}}
     if kind == "waterjet":
         from .generic_waterjet import (
@@ -193,10 +224,12 @@ def kind_spec(kind: str) -> dict:
         return {"keys": WATERJET_MODEL_KEYS, "defaults": {"hulls": 2},
                 "names": waterjet_parameter_names(), "required": WATERJET_REQUIRED,
                 "either": (), "by_propeller": {}}
+    from .generic_plant import plant_kind_spec  # builds on this module: imported here
+
     return {"keys": MODEL_KEYS, "defaults": MODEL_DEFAULTS, "names": mmg_parameter_names(),
             "components": COMPONENTS["mmg"],
             "required": MMG_REQUIRED, "either": MMG_EITHER,
-            "by_propeller": {"b_series": BSERIES_PARTICULARS}}
+            "by_propeller": {"b_series": BSERIES_PARTICULARS}, **plant_kind_spec()}
 
 
 def _number(data, name):
@@ -336,6 +369,10 @@ def build_mmg(data: ShipData, smoothing=None, speed_dependent=(),
     Ship
         With `validity`: the validity notes of its estimates (sorted, one per regression).
     """
+    if (data.model or {}).get("plant"):
+        from .generic_plant import build_mmg_plant  # builds on this module: imported here
+
+        return build_mmg_plant(data, smoothing, speed_dependent)
     params, volume, U = mmg_parameters(data)
     extra = []
     bt = (data.model or {}).get("bow_thruster")

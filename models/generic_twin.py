@@ -17,7 +17,7 @@ from functools import lru_cache
 
 from shipident.errors import UserError
 
-from .generic import apply_values, check_required
+from .generic import apply_values, check_required, plant_control
 from .roro import CITATIONS, RUDDER_RATE_DEG_S, assemble_roro, roro_parameters
 from .shipdata import ShipData
 
@@ -27,7 +27,7 @@ TWIN_REQUIRED = ("Lpp_m", "B_m", "T_m", "volume_m3", "rho_kg_m3", "speed_kn", "p
 #: read when given: the rudder rate (default RUDDER_RATE_DEG_S, SOLAS' minimum) and n_shafts
 #: (must be 2)
 TWIN_OPTIONAL = ("rudder_rate_deg_s", "n_shafts")
-TWIN_MODEL_KEYS = ("values",)
+TWIN_MODEL_KEYS = ("values", "plant")
 
 #: roro2's particulars (trialdata/roro2.yaml), only to list the kind's parameter names
 _NAMES_PARTICULARS = {"Lpp_m": 182.39, "B_m": 26.0, "T_m": 5.7, "volume_m3": 15000.0,
@@ -55,7 +55,8 @@ def twin_parts(data: ShipData):
             raise UserError(f"{data.where}: particulars: {name} must be a text for ship kind "
                             "'twin_screw' (e.g. '4-stroke diesel + CPP', 'not fitted')")
     data2 = _two_shafts(data)
-    params, f = roro_parameters(data.name, data2.__getitem__, data.where)
+    params, f = roro_parameters(data.name, data2.__getitem__, data.where,
+                                mode=plant_control(data, 2))
     return params, f, data2
 
 
@@ -73,17 +74,26 @@ def build_twin_screw(data: ShipData):
     Ship
     """
     params, f, data2 = twin_parts(data)
-    params = apply_values(params, data, origin_of=lambda p: _origin(p, data.where))
+    params = apply_values(params, data, origin_of=lambda p: parameter_origin(p, data.where))
     rate = float(data["rudder_rate_deg_s"]) if "rudder_rate_deg_s" in data else RUDDER_RATE_DEG_S
-    ship = assemble_roro(data2, params, f, math.radians(rate), CITATIONS)
-    cp = f["hull"].prismatic
-    ship.validity = ([] if 0.55 <= cp <= 0.85 else
-                     [f"outside the range of Holtrop & Mennen 1982: C_P = {cp:.3g} not in "
-                      "[0.55, 0.85] (estimates of R_0, w_P0, t_P)"])
+    ship = assemble_roro(data2, params, f, math.radians(rate), CITATIONS,
+                         mode=plant_control(data, 2))
+    ship.validity = holtrop_validity(f)
     return ship
 
 
-def _origin(p, where):
+def holtrop_validity(f) -> list:
+    """The validity note of the RoRo family's Holtrop & Mennen estimates for `roro_prior`'s
+    dict `f` ([] inside the regression's range of the prismatic coefficient)."""
+    cp = f["hull"].prismatic
+    return ([] if 0.55 <= cp <= 0.85 else
+            [f"outside the range of Holtrop & Mennen 1982: C_P = {cp:.3g} not in "
+             "[0.55, 0.85] (estimates of R_0, w_P0, t_P)"])
+
+
+def parameter_origin(p, where) -> str:
+    """A RoRo-family parameter's origin from its source: given (a particular of the file at
+    `where`), default (assumed) or estimate."""
     if p.source.startswith(f"{where} particular") or p.source.startswith(f"{where} AR_m2"):
         return "given"
     return "default" if p.source.startswith("assumed") else "estimate"

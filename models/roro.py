@@ -89,8 +89,6 @@ lever -100 % (full astern) until the ship is stopped.
 
 import math
 
-from shipident.errors import UserError
-
 from .cpp import BladeElementCPP
 from .empirical import clarke_added_masses, kijima_derivatives
 from .mmg import MmgHull, MmgRudder, smoothing_widths
@@ -430,11 +428,13 @@ def _rudder_parameters(f, where):
     return out
 
 
-def roro_parameters(name, particular, where):
-    """The full ParameterSet of a ferry (hull, masses, plant, propellers, rudder)."""
+def roro_parameters(name, particular, where, mode=None):
+    """The full ParameterSet of a ferry (hull, masses, plant, propellers, rudder) and
+    `roro_prior`'s dict. `mode`: the plant's control, "combinator" or "constant_rev"
+    (default seed 001's: the combinator on one shaft, constant revolutions on two)."""
     f = roro_prior(particular)
     engine = "2-stroke" if str(particular("propulsion")).startswith("2-stroke") else "4-stroke"
-    mode = "combinator" if f["shafts"] == 1 else "constant_rev"
+    mode = mode or default_mode(f["shafts"])
     sources = {"power": f"{where} particular power_kW (assumed there, per shaft)",
                "n_rated": f"{where} particular rpm_max_rpm / 60 (assumed there)",
                "D_P": f"{where} particular Dp_m (assumed there)"}
@@ -446,59 +446,41 @@ def roro_parameters(name, particular, where):
     return ParameterSet(params), f
 
 
-def build_roro(data: ShipData) -> Ship:
-    """Build `roro1` or `roro2` (see the module docstring) from its particulars.
-
-    Parameters
-    ----------
-    data : ShipData
-        The particulars of trialdata/roro1.yaml or roro2.yaml: Lpp_m, B_m, T_m (m),
-        volume_m3 (m3), rho_kg_m3 (kg/m3), speed_kn (kn), power_kW (kW), rpm_max_rpm (rpm),
-        Dp_m (m), PD, AEA0, Z_blades, n_shafts, shaft_separation_m (m), AR_m2 (m2),
-        n_rudders, delta_max_deg (deg), propulsion, crash_stop_program ("fitted" or not).
-
-    Returns
-    -------
-    Ship
-        A `RoroShip`: MMG hull, seed 001's propulsion plant, blade-element controllable-pitch
-        propeller(s) and MMG rudder(s); valid astern.
-
-    Raises
-    ------
-    UserError
-        For a ship name other than roro1 and roro2.
-    """
-    name, where = data.name, data.where
-    if name not in BUILDERS:
-        raise UserError(f"shipident.models.roro builds {sorted(BUILDERS)}, not {name!r}")
-    params, f = roro_parameters(name, data.__getitem__, where)
-    return assemble_roro(data, params, f, math.radians(RUDDER_RATE_DEG_S))
+def default_mode(shafts):
+    """Seed 001's plant control for a number of shafts: Ship 1's combinator on one shaft,
+    Ship 2's constant revolutions on two."""
+    return "combinator" if shafts == 1 else "constant_rev"
 
 
-def assemble_roro(data: ShipData, params, f, rudder_rate, citations=CITATIONS) -> Ship:
-    """The one path from a ferry's parameters to a right-hand side (MMG hull, seed 001's
-    plant, blade-element CPP(s), MMG rudder(s)), for `roro1`, `roro2` and the generic
-    `ship: twin_screw` (shipident.models.generic_twin). `f` is `roro_prior`'s dict,
-    rudder_rate (rad/s) the default rudder rate. Particulars read: Z_blades, AEA0, PD,
-    crash_stop_program, delta_max_deg."""
+def assemble_roro(data: ShipData, params, f, rudder_rate, citations=CITATIONS, *, mode=None,
+                  delta_max=None, csp=None) -> Ship:
+    """The one path from a ship's parameters to a right-hand side with seed 001's plant (MMG
+    hull, seed 001's plant, blade-element CPP(s), MMG rudder(s)), for `roro1` and `roro2`
+    (their files are of the generic kinds `mmg` with `plant:` and `twin_screw`), every
+    `ship: twin_screw` (shipident.models.generic_twin) and every `ship: mmg` with a `plant:`
+    (shipident.models.generic_plant).
+
+    `f` holds shafts, L, d (m), rho (kg/m3), mass (kg), D (propeller diameter, m), U (service
+    speed, m/s); rudder_rate (rad/s) is the default rudder rate; `mode` the plant's control
+    (default `default_mode`); `delta_max` the hard-over angle (rad; default the particular
+    delta_max_deg); `csp` whether a crash-stop program is fitted (default: the particular
+    crash_stop_program is "fitted"). Particulars read: Z_blades, AEA0, PD and those
+    defaults."""
     particular = data.__getitem__
     shafts = f["shafts"]
     char = BladeElementCPP(particular("Z_blades"), particular("AEA0"), particular("PD"))
-    mode = "combinator" if shafts == 1 else "constant_rev"
-    components = [MmgHull(), Plant(shafts, mode),
+    components = [MmgHull(), Plant(shafts, mode or default_mode(shafts)),
                   ShaftPropellers(char, n_shafts=shafts, cpp=True, pitch_servo=False,
                                   mmg_wake=shafts == 1, oblique_inflow=shafts == 2),
                   MmgRudder()]
     const = {"L": f["L"], "d": f["d"], "rho": f["rho"], "mass": f["mass"],
              **smoothing_widths(f["L"], f["D"])}
-    csp_default = str(particular("crash_stop_program")).strip().lower() == "fitted"
+    if csp is None:
+        csp = str(particular("crash_stop_program")).strip().lower() == "fitted"
+    if delta_max is None:
+        delta_max = math.radians(particular("delta_max_deg"))
     return RoroShip.build(
         name=data.name, case=data.case, title=data.title, particulars=dict(data.particulars),
         params=params, components=components, const=const, U_service=f["U"],
-        delta_max=math.radians(particular("delta_max_deg")),
-        rudder_rate_default=rudder_rate, has_astern=True,
-        citations=citations, operation=RoroOperation(shafts, csp_default))
-
-
-#: name -> builder(ShipData) -> Ship
-BUILDERS = {"roro1": build_roro, "roro2": build_roro}
+        delta_max=delta_max, rudder_rate_default=rudder_rate, has_astern=True,
+        citations=citations, operation=RoroOperation(shafts, csp))

@@ -238,7 +238,7 @@ def assemble_mmg(data: ShipData, params: ParameterSet, volume: float, U_service:
 
 #: the built-in ships built by a generic kind from their trial file's `model:` section
 #: (`model.kind`): built-in ship -> kind
-BUILTIN_KINDS = {"kvlcc2": "mmg", "kvlcc2_l7": "mmg", "roro2": "twin_screw",
+BUILTIN_KINDS = {"kvlcc2": "mmg", "kvlcc2_l7": "mmg", "roro1": "mmg", "roro2": "twin_screw",
                  "catamaran": "waterjet"}
 
 #: name -> builder(ShipData) -> Ship
@@ -253,8 +253,17 @@ def _register(module_name):
     _BUILDERS.update(importlib.import_module(f"{__package__}.{module_name}").BUILDERS)
 
 
-for _module in ("catamaran", "herso", "roro"):
+for _module in ("catamaran", "herso"):
     _register(_module)
+
+
+def _build_roro1(data: ShipData) -> Ship:
+    """roro1 from its trial file, a file of the generic kind `mmg` with a `plant:` and
+    `hull: seed001` (`shipident.models.generic.build_mmg`, the one path it shares with any
+    single-screw MMG ship)."""
+    from .generic import build_mmg  # builds on this module: imported here
+
+    return build_mmg(data)
 
 
 def _build_roro2(data: ShipData) -> Ship:
@@ -274,6 +283,7 @@ def _build_catamaran(data: ShipData, **options) -> Ship:
     return build_waterjet(data, **options)
 
 
+_BUILDERS["roro1"] = _build_roro1
 _BUILDERS["roro2"] = _build_roro2
 _BUILDERS["catamaran"] = _build_catamaran
 

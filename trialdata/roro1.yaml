@@ -37,33 +37,14 @@ particulars:
     value: 23
     source: "seed 001 Table 2"
     note: "service speed 'Approx. 23 Knots'"
-  propulsion:
-    value: "2-stroke diesel + CPP, combinator mode"
-    source: "seed 001 Table 2 ('2-stroke / CPP') and Sec. Examples ('controlled by a combinator curve')"
   n_shafts:
     value: 1
     source: "seed 001 Sec. Examples ('Ship 1 is a single-screw vessel')"
-  crash_stop_program:
-    value: "fitted"
-    source: "seed 001 Sec. Crash-Stop Manoeuvre Simulation, Table 5 (simulated with and without CSP; 'Such a program is not implemented in the power plant of Ship 2', i.e. Ship 1 has one)"
   Cb:
     value: 0.5725
     assumed: >-
       derived, not given: volume / (Lpp B T) = 20000 / (189.692 x 26.50 x 6.95) with the seed
       001 Table 2 values; the volume is approximate, so Cb is too.
-  power_kW:
-    value: 21000
-    assumed: >-
-      Revised after the first prior check (2026-12-14): with the first assumption (17,000 kW, 127 rpm, P/D 1.0) the modelled ship reached only 17.4 kn at full ahead, below the seed's own service speed (Table 2, about 23 kn) and the 22.5 kn of its crash stop; the assumed plant was made consistent with the seed's speed, not with any trial result.
-      not in the seed. MCR of a single 2-stroke engine for about 23 kn at about 20,500 t
-      displacement: Admiralty estimate P = Delta^(2/3) V^3 / C with C about 500-550 for a fine
-      (Cb 0.57) twin-deck RoRo hull gives 16,500-18,000 kW.
-  rpm_max_rpm:
-    value: 150
-    assumed: >-
-      Revised after the first prior check (2026-12-14): with the first assumption (17,000 kW, 127 rpm, P/D 1.0) the modelled ship reached only 17.4 kn at full ahead, below the seed's own service speed (Table 2, about 23 kn) and the 22.5 kn of its crash stop; the assumed plant was made consistent with the seed's speed, not with any trial result.
-      not in the seed. Rated speed of a direct-drive 2-stroke of this power (large-bore
-      slow-speed engines of 60-70 cm bore run at about 100-130 rpm); propeller rpm = engine rpm.
   Dp_m:
     value: 5.2
     assumed: >-
@@ -181,3 +162,35 @@ fit:
   targets: {within_pct: 5}  # the case study's acceptance
   priors:
     t_P_astern: {mean: 0.0, std: 0.15}
+
+# The ship is built by the generic kind 'mmg' (shipident.models.generic_plant,
+# docs/trial-files.md, "The built-in ships are ship files") with seed 001's plant: a single
+# screw, so the MMG kind, with `hull: seed001`, the RoRo family's estimates from the
+# particulars above (seed 001's formulas and Holtrop & Mennen's, models/roro.py names each
+# source; the same as roro2's under `ship: twin_screw`), so no value is given here.
+model:
+  kind: mmg
+  hull: seed001
+  plant:
+    # seed 001 Table 2 ('2-stroke / CPP') and Sec. Examples ('controlled by a combinator curve')
+    engine: 2-stroke
+    control: combinator
+    # seed 001 Sec. Crash-Stop Manoeuvre Simulation, Table 5 (simulated with and without CSP;
+    # 'Such a program is not implemented in the power plant of Ship 2', i.e. Ship 1 has one)
+    crash_stop_program: fitted
+    # power_kW, per shaft: ASSUMED, not in the seed. MCR of a single 2-stroke engine for about
+    # 23 kn at about 20,500 t displacement: the Admiralty estimate P = Delta^(2/3) V^3 / C with
+    # C about 500-550 for a fine (Cb 0.57) twin-deck RoRo hull gives 16,500-18,000 kW. Revised
+    # after the first prior check (2026-12-14): with the first assumption (17,000 kW, 127 rpm,
+    # P/D 1.0) the modelled ship reached only 17.4 kn at full ahead, below the seed's own
+    # service speed (Table 2, about 23 kn) and the 22.5 kn of its crash stop; the assumed plant
+    # was made consistent with the seed's speed, not with any trial result.
+    power_kW: 21000
+    # rpm: ASSUMED, not in the seed. Rated speed of a direct-drive 2-stroke of this power
+    # (large-bore slow-speed engines of 60-70 cm bore run at about 100-130 rpm); propeller rpm
+    # = engine rpm. Revised with power_kW after the first prior check (2026-12-14, above).
+    rpm: 150
+    source: >-
+      seed 001 Table 2 and Sec. Examples (engine, control), Sec. Crash-Stop Manoeuvre
+      Simulation (the program); power and rpm assumed (see the comments above)
+  values: {}
