@@ -186,7 +186,6 @@ class RoroShip(Ship):
         self._memo[key] = float(brentq(du, lo, hi, xtol=1e-10, rtol=1e-12))
         return self._memo[key]
 
-
     def steady_speed(self, values, p=None):
         """`Ship.steady_speed` (the steady straight-run speed, m/s, at the controls
         `values`), with a bracket that steps back where the plant has no steady point:
@@ -194,19 +193,9 @@ class RoroShip(Ship):
         which the propeller wind-mills the shaft past its overspeed cut and
         `Plant.steady_point` refuses it (UserError); the bracket's upper end then moves half
         way back towards the highest speed known to accelerate, where the plant has a point."""
-        p = self._p(p)
-        key = ("speed", p.tobytes(), tuple(sorted(values.items())))
-        if key in self._memo:
+        key, f = self._speed_search(values, p)
+        if f is None:
             return self._memo[key]
-        u = self.controls(**{k: v for k, v in values.items()
-                             if k not in ("delta_cmd", "n_cmd", "rudder_rate")},
-                          n_cmd=values.get("n_cmd", 0.0))
-
-        def f(s):
-            return self._surge(s, u, p)
-
-        if f(0.0) <= 0:
-            raise UserError(f"ship {self.name!r}: no thrust from rest with {values}")
         lo, hi = 0.0, max(self.U_service, 1e-3)
         for _ in range(200):
             try:

@@ -557,10 +557,31 @@ class Ship:
         UserError
             When the controls give no thrust from rest or no steady speed.
         """
+        key, f = self._speed_search(values, p)
+        if f is None:
+            return self._memo[key]
+        hi = max(self.U_service, 1e-3)
+        while f(hi) >= 0:
+            hi *= 2.0
+            if hi > 1e4:
+                raise UserError(f"ship {self.name!r}: no steady speed with {values}")
+        self._memo[key] = float(brentq(f, 0.0, hi, xtol=1e-12, rtol=1e-12))
+        return self._memo[key]
+
+    def _speed_search(self, values, p):
+        """The set-up a steady-speed search (`steady_speed`, and the subclasses' own) shares:
+        (memo key, f) with f(s) the surge acceleration (m/s2) of a straight run at speed s (m/s)
+        with the controls `values`, or (key, None) when the speed is memoised.
+
+        Raises
+        ------
+        UserError
+            When the controls give no thrust from rest.
+        """
         p = self._p(p)
         key = ("speed", p.tobytes(), tuple(sorted(values.items())))
         if key in self._memo:
-            return self._memo[key]
+            return key, None
         u = self.controls(**{k: v for k, v in values.items()
                              if k not in ("delta_cmd", "n_cmd", "rudder_rate")},
                           n_cmd=values.get("n_cmd", 0.0))
@@ -570,13 +591,7 @@ class Ship:
 
         if f(0.0) <= 0:
             raise UserError(f"ship {self.name!r}: no thrust from rest with {values}")
-        hi = max(self.U_service, 1e-3)
-        while f(hi) >= 0:
-            hi *= 2.0
-            if hi > 1e4:
-                raise UserError(f"ship {self.name!r}: no steady speed with {values}")
-        self._memo[key] = float(brentq(f, 0.0, hi, xtol=1e-12, rtol=1e-12))
-        return self._memo[key]
+        return key, f
 
     def self_propulsion_rps(self, u0, p=None):
         """Propeller revolutions at which a straight run is steady (X = 0), for a ship whose
