@@ -72,6 +72,16 @@ model:
   # rudder: {area_m2: 112.6, span_m: 15.77, rate_deg_s: 2.319, max_deg: 35.0}
   #                     # in place of the particulars AR_m2, HR_m, rudder_rate_deg_s,
   #                     # rudder_max_deg (give them in one place)
+  # plant: {engine: 2-stroke, power_kW: 25000.0, rpm: 76.0, crash_stop_program: fitted}
+  #                     # seed 001's propulsion plant: governor, 2-stroke | 4-stroke engine
+  #                     # envelope, rated power per shaft (kW) and shaft rpm, CPP pitch
+  #                     # actuator, optional control combinator (default) | constant_rev,
+  #                     # crash_stop_program fitted | none (default); the propeller becomes a
+  #                     # controllable-pitch B-series blade (Z_blades, PD, AEA0) on the plant,
+  #                     # set by its lever (--lever PCT, --csp on|off; a crashstop trial
+  #                     # applies); the plant's parameters (Kp_gov, blade_rate, comb_P_p100,
+  #                     # ...) may be given in values; with a plant, hull: seed001 takes the
+  #                     # seed-001 RoRo family's estimates (the built-in roro1)
 trials:
   - id: turn35
     manoeuvre: "turn:35"
@@ -120,6 +130,10 @@ particulars:
   # n_shafts: {value: 2, source: ...}               # must be 2
 model:
   values: {}            # any parameter outright, by the names `shipident params` lists
+  # plant: {engine: 4-stroke, power_kW: 6500.0, rpm: 160.0, crash_stop_program: none}
+  #                     # seed 001's plant as a component, in place of the particulars
+  #                     # propulsion, power_kW, rpm_max_rpm, crash_stop_program (give them in
+  #                     # one place); optional control constant_rev (default) | combinator
 trials:
   - id: turn35
     manoeuvre: "turn:35"

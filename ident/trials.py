@@ -215,7 +215,10 @@ def _parameter_names(ts):
     from .ships import known_ships, load_ship
 
     if ts.ship in GENERIC_KINDS:
-        return set(kind_spec(ts.ship)["names"])
+        spec = kind_spec(ts.ship)
+        if (ts.model or {}).get("plant") and "with_plant" in spec:  # a plant's own names
+            return set(spec["with_plant"]["names"])
+        return set(spec["names"])
     if ts.ship not in known_ships() or ts.ship in _BUILDING:
         return None
     if ts.ship not in _PARAMETER_NAMES:

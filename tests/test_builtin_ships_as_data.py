@@ -12,6 +12,7 @@ import yaml
 
 from shipident.models.ships import BUILTIN_KINDS
 from shipident.ships import load_ship, ship_data, ship_for
+from shipident.simulation import simulate
 from shipident.trials import load_trialset
 
 pytestmark = pytest.mark.integration
@@ -60,7 +61,7 @@ def test_user_file_changes_one_value_of_a_built_in_ship(tmp_path):
 
 @pytest.mark.parametrize("ship, model, words", [
     ("kvlcc2_l7", {"kind": "twin_screw"}, ["kind", "'mmg'", "twin_screw"]),
-    ("roro1", {"values": {}}, ["model", "roro1", "built by its own code"]),
+    ("herso1", {"values": {}}, ["model", "herso1", "built by its own code"]),
     ("kvlcc2_l7", {"values": {"N_x": 1.0}}, ["values.N_x", "no parameter"]),
 ])
 def test_bad_model_of_a_built_in_ship_is_one_line(tmp_path, ship, model, words):
@@ -68,3 +69,23 @@ def test_bad_model_of_a_built_in_ship_is_one_line(tmp_path, ship, model, words):
         _user_file(tmp_path, ship, model)
     text = str(info.value)
     assert "\n" not in text and all(w in text for w in words), text
+
+
+def test_roro1_is_an_mmg_ship_with_a_plant(tmp_path):
+    """roro1's file is of the generic kind `mmg` with seed 001's plant (`plant:`) and the RoRo
+    family's estimates (`hull: seed001`): a copy naming `ship: mmg` is the same ship, its
+    parameter values and its turn and crash stop bit for bit (the one path), and the shipped
+    ship's metrics are the regression table's (tests/regression, to its 1e-9)."""
+    model = load_trialset("roro1").model
+    assert model["hull"] == "seed001" and model["plant"]["engine"] == "2-stroke"
+    assert model["plant"]["crash_stop_program"] == "fitted"
+    doc = yaml.safe_load(Path(load_trialset("roro1").file).read_text(encoding="utf-8"))
+    path = tmp_path / "own.yaml"
+    doc["particulars"].pop("Cb")  # roro1 reads none (its estimates take volume / (L B T))
+    path.write_text(yaml.safe_dump({**doc, "name": "own", "ship": "mmg"}))
+    own, base = ship_for(load_trialset(str(path))), load_ship("roro1")
+    assert own.params.names == base.params.names
+    assert list(own.params.values) == list(base.params.values)
+    assert own.operation.csp_default and base.operation.csp_default
+    for spec in ("turn:35", "crashstop"):
+        assert simulate(own, spec).metrics == simulate(base, spec).metrics, spec

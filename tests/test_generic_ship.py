@@ -260,7 +260,7 @@ BAD = [
     ("block coefficient", {"Cb": 1.3}, ["Cb = 1.3", "(0, 1)"]),
     ("unknown hull", {"model": {"hull": "holtrop"}}, ["'holtrop'", "kijima, clarke"]),
     ("unknown propeller", {"model": {"propeller": "kaplan"}}, ["'kaplan'", "b_series"]),
-    ("unknown model key", {"model": {"plant": "x"}}, ["'plant'", "hull, propeller, values"]),
+    ("unknown model key", {"model": {"engine": "x"}}, ["'engine'", "hull, propeller, values"]),
     ("unknown parameter", {"model": {"values": {"N_rr": 0.1}}}, ["'N_rr'", "N_r, N_vvv"]),
     ("bad value", {"model": {"values": {"N_r": "small"}}}, ["values.N_r", "number"]),
     ("out of bounds", {"model": {"values": {"N_r": 0.05}}}, ["values.N_r", "[-inf, 0]"]),
@@ -285,9 +285,9 @@ def test_bad_input_is_one_line_exit_1(capsys, tmp_path, what, change, words):
 
 
 def test_model_section_is_refused_for_a_builtin_ship():
-    """roro1 is built by its own code: a model: section is refused (the built-in ships built
+    """herso1 is built by its own code: a model: section is refused (the built-in ships built
     by a generic kind: tests/test_builtin_ships_as_data.py)."""
-    text = Path(load_trialset("roro1").file).read_text(encoding="utf-8") + "model: {}\n"
+    text = Path(load_trialset("herso1").file).read_text(encoding="utf-8") + "model: {}\n"
     with pytest.raises(Exception, match="is for the generic kinds"):
         parse_trialset(text)
     assert load_ship("kvlcc2_l7").validity == []  # built-in ships carry no validity notes
