@@ -15,13 +15,13 @@ from shipident.conditions import parse_conditions
 from shipident.errors import UserError
 from shipident.manoeuvres import parse_spec
 from shipident.models.roro import (
-    BUILDERS,
     KNOT,
     RoroShip,
     holtrop_propulsion_factors,
     kijima_to_mmg,
     roro_prior,
 )
+from shipident.models.ships import BUILTIN_KINDS
 from shipident.ships import build_ship
 from shipident.simulation import prepare, simulate
 from shipident.trials import load_trialset
@@ -49,7 +49,8 @@ def trial_run(ships, name, trial):
 
 # -- build and parameters -----------------------------------------------------------------
 def test_both_ships_build_with_plant_states_and_lever_controls(ships):
-    assert set(BUILDERS) == {"roro1", "roro2"}
+    # built from their files by the generic kinds (tests/test_builtin_ships_as_data.py)
+    assert (BUILTIN_KINDS["roro1"], BUILTIN_KINDS["roro2"]) == ("mmg", "twin_screw")
     one, two = ships["roro1"], ships["roro2"]
     assert isinstance(one, RoroShip) and one.has_astern and two.has_astern
     assert one.state_names[7:] == ("n_1", "int_1", "pitch_pct_1", "pcharge_1")
