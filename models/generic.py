@@ -11,7 +11,9 @@ parameters to a right-hand side): every parameter is, in this order of precedenc
   prior std and, outside its regression's range, a validity note;
 * a default: an assumed typical value (k_zG, C_1, C_2, x'_P, x'_R, the servo lag tau_R).
 
-Each Parameter's `origin` says which, its `source` names the estimate and equation.
+Each Parameter's `origin` says which, its `source` names the estimate and equation. With a
+`model.plant` component the ship is built by shipident.models.generic_plant (seed 001's plant
+and a controllable-pitch propeller).
 """
 
 from dataclasses import replace
