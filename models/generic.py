@@ -64,12 +64,12 @@ MMG_OPTIONAL = HOLTROP_PARTICULARS
 FROM_PARTICULARS = ("x_G", "D_P", "eta", "A_R", "tau_R")
 #: the keys of a file's `model:` section for `ship: mmg`, and their defaults
 MODEL_KEYS = ("hull", "propeller", "values", "bow_thruster", "rudder", "plant")
-#: the components a file's `model:` may add or describe, with their particulars (required,
-#: optional): kind -> {component: (required, optional)}
 #: seed 001's propulsion plant (shipident.models.generic_plant): engine 2-stroke | 4-stroke,
 #: rated power per shaft (kW) and shaft speed (rpm); control combinator | constant_rev,
 #: crash_stop_program fitted | none
 PLANT_COMPONENT = (("engine", "power_kW", "rpm"), ("control", "crash_stop_program", "source"))
+#: the components a file's `model:` may add or describe, with their particulars (required,
+#: optional): kind -> {component: (required, optional)}
 COMPONENTS = {
     "mmg": {"bow_thruster": (("force_kN", "x_m"), ("source",)),
             "rudder": (("area_m2", "span_m", "rate_deg_s", "max_deg"), ("source",)),

@@ -41,6 +41,7 @@ from .generic import (
     GENERIC_CITATIONS,
     MMG_REQUIRED,
     apply_values,
+    bow_thruster_component,
     check_required,
     mmg_parameter_names,
     mmg_parameters,
@@ -50,7 +51,7 @@ from .generic import (
 from .generic_twin import holtrop_validity, parameter_origin
 from .parameters import ParameterSet
 from .plant_defaults import plant_parameters
-from .propulsors import shaft_parameters
+from .propulsors import BowThruster, shaft_parameters
 from .roro import CITATIONS as RORO_CITATIONS
 from .roro import RUDDER_RATE_DEG_S, assemble_roro, roro_parameters
 from .shipdata import ShipData
@@ -124,15 +125,25 @@ def build_mmg_plant(data: ShipData, smoothing=None, speed_dependent=()):
     _check_plant(data)
     check_required(data, "mmg", PLANT_REQUIRED + BSERIES_PARTICULARS)
     params, volume, U = mmg_plant_parameters(data)
+    params, extra = _bow_thruster(params, data)
     L, T, rho = (float(data[k]) for k in ("Lpp_m", "T_m", "rho_kg_m3"))
     f = {"shafts": 1, "L": L, "d": T, "rho": rho, "mass": rho * volume,
          "D": params["D_P"].value, "U": U}
     csp = str(data["crash_stop_program"]).strip().lower() == "fitted"
     ship = assemble_roro(data, params, f, math.radians(float(data["rudder_rate_deg_s"])),
                          GENERIC_CITATIONS + RORO_CITATIONS[:1], mode=plant_control(data, 1),
-                         delta_max=math.radians(float(data["rudder_max_deg"])), csp=csp)
+                         delta_max=math.radians(float(data["rudder_max_deg"])), csp=csp,
+                         extra_components=extra)
     ship.validity = validity_notes(params)
     return ship
+
+
+def _bow_thruster(params, data: ShipData):
+    """(params, extra components) with the file's `model.bow_thruster`, if any."""
+    bt = (data.model or {}).get("bow_thruster")
+    if not bt:
+        return params, []
+    return bow_thruster_component(params, bt, data.where), [BowThruster()]
 
 
 def _build_seed001(data: ShipData):
@@ -143,8 +154,10 @@ def _build_seed001(data: ShipData):
     mode = plant_control(data, 1)
     params, f = roro_parameters(data.name, data1.__getitem__, data.where, mode=mode)
     params = apply_values(params, data, origin_of=lambda p: parameter_origin(p, data.where))
+    params, extra = _bow_thruster(params, data)
     rate = float(data["rudder_rate_deg_s"]) if "rudder_rate_deg_s" in data else RUDDER_RATE_DEG_S
-    ship = assemble_roro(data1, params, f, math.radians(rate), RORO_CITATIONS, mode=mode)
+    ship = assemble_roro(data1, params, f, math.radians(rate), RORO_CITATIONS, mode=mode,
+                         extra_components=extra)
     ship.validity = holtrop_validity(f)
     return ship
 

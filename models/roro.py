@@ -453,7 +453,7 @@ def default_mode(shafts):
 
 
 def assemble_roro(data: ShipData, params, f, rudder_rate, citations=CITATIONS, *, mode=None,
-                  delta_max=None, csp=None) -> Ship:
+                  delta_max=None, csp=None, extra_components=()) -> Ship:
     """The one path from a ship's parameters to a right-hand side with seed 001's plant (MMG
     hull, seed 001's plant, blade-element CPP(s), MMG rudder(s)), for `roro1` and `roro2`
     (their files are of the generic kinds `mmg` with `plant:` and `twin_screw`), every
@@ -464,15 +464,16 @@ def assemble_roro(data: ShipData, params, f, rudder_rate, citations=CITATIONS, *
     speed, m/s); rudder_rate (rad/s) is the default rudder rate; `mode` the plant's control
     (default `default_mode`); `delta_max` the hard-over angle (rad; default the particular
     delta_max_deg); `csp` whether a crash-stop program is fitted (default: the particular
-    crash_stop_program is "fitted"). Particulars read: Z_blades, AEA0, PD and those
-    defaults."""
+    crash_stop_program is "fitted"); `extra_components` are added after the rudder (a bow
+    thruster; their parameters must be in `params`). Particulars read: Z_blades, AEA0, PD and
+    those defaults."""
     particular = data.__getitem__
     shafts = f["shafts"]
     char = BladeElementCPP(particular("Z_blades"), particular("AEA0"), particular("PD"))
     components = [MmgHull(), Plant(shafts, mode or default_mode(shafts)),
                   ShaftPropellers(char, n_shafts=shafts, cpp=True, pitch_servo=False,
                                   mmg_wake=shafts == 1, oblique_inflow=shafts == 2),
-                  MmgRudder()]
+                  MmgRudder(), *extra_components]
     const = {"L": f["L"], "d": f["d"], "rho": f["rho"], "mass": f["mass"],
              **smoothing_widths(f["L"], f["D"])}
     if csp is None:

@@ -12,6 +12,7 @@ import yaml
 from shipident.cli import main
 from shipident.cli_own import TEMPLATES
 from shipident.models.plant import Plant
+from shipident.models.propulsors import BowThruster
 from shipident.ships import load_ship, ship_for
 from shipident.simulation import simulate
 from shipident.trials import load_trialset
@@ -138,7 +139,10 @@ def test_a_plant_particular_in_both_places_is_refused(capsys, tmp_path):
     assert "\n" not in err and "plant" in err and "one place" in err, err
 
 
-def test_rudder_rate_and_hard_over_are_the_mmg_particulars(tmp_path):
-    ship = ship_for(load_trialset(str(_mmg(tmp_path))))
+def test_rudder_rate_hard_over_and_bow_thruster_are_the_mmg_ones(tmp_path):
+    ship = ship_for(load_trialset(str(_mmg(tmp_path, model={
+        "bow_thruster": {"force_kN": 300.0, "x_m": 150.0}}))))
+    assert any(isinstance(c, BowThruster) for c in ship.components)
+    assert ship.params["BT_T_max"].value == 300e3
     assert ship.rudder_rate_default == pytest.approx(math.radians(2.319), rel=1e-15)
     assert ship.delta_max == pytest.approx(math.radians(35.0), rel=1e-15)
