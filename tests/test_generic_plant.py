@@ -34,11 +34,18 @@ def _mmg(tmp_path, plant=PLANT, model=None, stem="own"):
     return path
 
 
-def test_template_prints_the_plant_commented_out():
+def test_template_prints_the_plant_commented_out(tmp_path):
+    """Printed, the plant is a comment (the template loads and simulates as printed:
+    tests/test_generic_ship.py); its line uncommented gives the ship a plant."""
     for kind in ("mmg", "twin_screw"):
         text = TEMPLATES[kind]
         assert "  # plant: {engine:" in text and "\n  plant:" not in text, kind
     assert "seed001" in TEMPLATES["mmg"]
+    path = tmp_path / "my_ship.yaml"
+    path.write_text(TEMPLATES["mmg"].replace("  # plant: {engine:", "  plant: {engine:"))
+    ship = ship_for(load_trialset(str(path)))
+    assert any(isinstance(c, Plant) for c in ship.components)
+    assert ship.params["P_rated"].value == 25e6 and ship.operation.csp_default
 
 
 def test_mmg_with_a_plant_turns_and_crash_stops(tmp_path):
