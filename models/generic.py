@@ -11,7 +11,9 @@ parameters to a right-hand side): every parameter is, in this order of precedenc
   prior std and, outside its regression's range, a validity note;
 * a default: an assumed typical value (k_zG, C_1, C_2, x'_P, x'_R, the servo lag tau_R).
 
-Each Parameter's `origin` says which, its `source` names the estimate and equation.
+Each Parameter's `origin` says which, its `source` names the estimate and equation. With a
+`model.plant` component the ship is built by shipident.models.generic_plant (seed 001's plant
+and a controllable-pitch propeller).
 """
 
 from dataclasses import replace
@@ -36,6 +38,7 @@ from .estimates import (
 )
 from .parameters import ParameterSet
 from .propulsors import BowThruster, bow_thruster_parameters
+from .roro import default_mode
 from .ship import Ship
 from .shipdata import ShipData
 from .ships import CITATIONS, KNOT, assemble_mmg, kvlcc2_parameters
@@ -60,17 +63,25 @@ MMG_OPTIONAL = HOLTROP_PARTICULARS
 #: them (the servo lag tau_R), never estimated
 FROM_PARTICULARS = ("x_G", "D_P", "eta", "A_R", "tau_R")
 #: the keys of a file's `model:` section for `ship: mmg`, and their defaults
-MODEL_KEYS = ("hull", "propeller", "values", "bow_thruster", "rudder")
+MODEL_KEYS = ("hull", "propeller", "values", "bow_thruster", "rudder", "plant")
+#: seed 001's propulsion plant (shipident.models.generic_plant): engine 2-stroke | 4-stroke,
+#: rated power per shaft (kW) and shaft speed (rpm); control combinator | constant_rev,
+#: crash_stop_program fitted | none
+PLANT_COMPONENT = (("engine", "power_kW", "rpm"), ("control", "crash_stop_program", "source"))
+#: a bow thruster (shipident.models.propulsors.BowThruster): bollard side force (kN), position
+#: forward of midship (m)
+BOW_THRUSTER_COMPONENT = (("force_kN", "x_m"), ("source",))
 #: the components a file's `model:` may add or describe, with their particulars (required,
 #: optional): kind -> {component: (required, optional)}
 COMPONENTS = {
-    "mmg": {"bow_thruster": (("force_kN", "x_m"), ("source",)),
-            "rudder": (("area_m2", "span_m", "rate_deg_s", "max_deg"), ("source",))},
+    "mmg": {"bow_thruster": BOW_THRUSTER_COMPONENT,
+            "rudder": (("area_m2", "span_m", "rate_deg_s", "max_deg"), ("source",)),
+            "plant": PLANT_COMPONENT},
+    "twin_screw": {"bow_thruster": BOW_THRUSTER_COMPONENT, "plant": PLANT_COMPONENT},
     "inland": {"rudder": (("type", "blades", "area_m2", "height_m", "rate_deg_s", "max_deg"),
                           ("source",)),
-               "bow_thruster": (("force_kN", "x_m"), ("source",))},
-    "twin_screw": {"bow_thruster": (("force_kN", "x_m"), ("source",))},
-    "waterjet": {"bow_thruster": (("force_kN", "x_m"), ("source",))},
+               "bow_thruster": BOW_THRUSTER_COMPONENT},
+    "waterjet": {"bow_thruster": BOW_THRUSTER_COMPONENT},
 }
 #: a `rudder:` component's particulars are the ship's rudder particulars, written in one
 #: place: kind -> {component particular: ship particular}
@@ -80,16 +91,32 @@ RUDDER_PARTICULARS = {
     "inland": {"type": "rudder_type", "blades": "n_rudders", "area_m2": "AR_m2",
                "height_m": "HR_m", "rate_deg_s": "rudder_rate_deg_s", "max_deg": "delta_max_deg"},
 }
-#: component particulars that are texts (every other one is a number)
-TEXT_PARTICULARS = ("type", "source")
+#: a `plant:` component's particulars are the ship particulars seed 001's plant reads (those
+#: `ship: twin_screw` takes from `particulars:` for compatibility); plant_control is read only
+#: when given (default: the combinator on one shaft, constant revolutions on two)
+PLANT_PARTICULARS = {"engine": "propulsion", "power_kW": "power_kW", "rpm": "rpm_max_rpm",
+                     "crash_stop_program": "crash_stop_program", "control": "plant_control"}
+#: component particulars that are texts (every other one is a number), and the choices of
+#: those that have a fixed set
+TEXT_PARTICULARS = ("type", "source", "engine", "control", "crash_stop_program")
+CHOICES = {"engine": ("2-stroke", "4-stroke"), "control": ("combinator", "constant_rev"),
+           "crash_stop_program": ("fitted", "none")}
 
 
 def component_particulars(kind: str, model) -> dict:
-    """The ship particulars a `model.rudder` component gives ({} without one): {ship
-    particular: value}, e.g. {AR_m2: 10.0} from rudder: {area_m2: 10.0}."""
-    rudder = (model or {}).get("rudder") or {}
-    return {ship_name: rudder[name] for name, ship_name in RUDDER_PARTICULARS.get(kind, {}).items()
-            if name in rudder}
+    """The ship particulars a `model.rudder` or `model.plant` component gives ({} without
+    one): {ship particular: value}, e.g. {AR_m2: 10.0} from rudder: {area_m2: 10.0}; a plant
+    without `crash_stop_program` has none ("none")."""
+    model = model or {}
+    out = {}
+    for key, names in (("rudder", RUDDER_PARTICULARS.get(kind, {})),
+                       ("plant", PLANT_PARTICULARS if "plant" in COMPONENTS.get(kind, {})
+                        else {})):
+        comp = model.get(key) or {}
+        out.update({ship_name: comp[name] for name, ship_name in names.items() if name in comp})
+        if key == "plant" and comp and "crash_stop_program" not in comp:
+            out["crash_stop_program"] = "none"
+    return out
 MODEL_DEFAULTS = {"hull": "kijima", "propeller": "b_series"}
 
 GENERIC_CITATIONS = CITATIONS + (
@@ -108,6 +135,13 @@ def mmg_parameter_names() -> tuple:
     data = ShipData(name="mmg", title="", particulars={"Dp_m": 1.0, "HR_m": 1.0, "AR_m2": 1.0,
                                                        "xG_m": 0.0})
     return kvlcc2_parameters("", data.__getitem__, 1.0, 1.0).names
+
+
+def plant_control(data: ShipData, shafts: int) -> str:
+    """The plant's control of a ship with seed 001's plant: the `plant:` component's `control`
+    (the particular plant_control) when given, else seed 001's for `shafts`
+    (shipident.models.roro.default_mode)."""
+    return data["plant_control"] if "plant_control" in data else default_mode(shafts)
 
 
 def check_required(data: ShipData, kind: str, required, either=()) -> None:
@@ -199,10 +233,12 @@ def kind_spec(kind: str) -> dict:
                 "names": waterjet_parameter_names(), "required": WATERJET_REQUIRED,
                 "components": COMPONENTS["waterjet"], "by_hulls": {1: MONOHULL_REQUIRED},
                 "either": (), "by_propeller": {}}
+    from .generic_plant import plant_kind_spec  # builds on this module: imported here
+
     return {"keys": MODEL_KEYS, "defaults": MODEL_DEFAULTS, "names": mmg_parameter_names(),
             "components": COMPONENTS["mmg"],
             "required": MMG_REQUIRED, "either": MMG_EITHER,
-            "by_propeller": {"b_series": BSERIES_PARTICULARS}}
+            "by_propeller": {"b_series": BSERIES_PARTICULARS}, **plant_kind_spec()}
 
 
 def _number(data, name):
@@ -342,6 +378,10 @@ def build_mmg(data: ShipData, smoothing=None, speed_dependent=(),
     Ship
         With `validity`: the validity notes of its estimates (sorted, one per regression).
     """
+    if (data.model or {}).get("plant"):
+        from .generic_plant import build_mmg_plant  # builds on this module: imported here
+
+        return build_mmg_plant(data, smoothing, speed_dependent)
     params, volume, U = mmg_parameters(data)
     extra = []
     bt = (data.model or {}).get("bow_thruster")
