@@ -61,7 +61,7 @@ def test_user_file_changes_one_value_of_a_built_in_ship(tmp_path):
 
 @pytest.mark.parametrize("ship, model, words", [
     ("kvlcc2_l7", {"kind": "twin_screw"}, ["kind", "'mmg'", "twin_screw"]),
-    ("herso1", {"values": {}}, ["model", "herso1", "built by its own code"]),
+    ("herso1", {"kind": "mmg"}, ["kind", "'inland'", "mmg"]),
     ("kvlcc2_l7", {"values": {"N_x": 1.0}}, ["values.N_x", "no parameter"]),
 ])
 def test_bad_model_of_a_built_in_ship_is_one_line(tmp_path, ship, model, words):
