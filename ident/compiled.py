@@ -368,7 +368,7 @@ def _build_into(lib, compiler, src, opt, functions, symbols):
         # Relative source path from its folder: the library's bytes then do not depend on the
         # temporary folder's name, so concurrent builds of one source write the same file.
         try:
-            proc = subprocess.run([compiler, opt, "-shared", "-fPIC", "-o", part,
+            proc = subprocess.run([compiler, *opt.split(), "-shared", "-fPIC", "-o", part,
                                    os.path.basename(src)], cwd=os.path.dirname(src),
                                   capture_output=True, text=True, timeout=TIMEOUT)
         except (OSError, subprocess.SubprocessError) as exc:
@@ -397,7 +397,8 @@ def build(name: str, functions: list, opt: str = "-O2", extra: str = "",
     functions : list of casadi.Function
         The Functions to compile; each is a symbol of the library.
     opt : str
-        The compiler's optimisation flag (part of the file name).
+        The compiler's optimisation flags, separated by spaces (part of the file name, without
+        the spaces).
     extra : str
         C source appended to the generated code.
     symbols : sequence of str
@@ -449,7 +450,7 @@ def _cached(root, tmp, name, functions, opt, extra, symbols, compiler, fallback)
     except OSError as exc:
         _warn(f"could not write the generated code of {name} ({exc}); {fallback}")
         return None
-    lib = os.path.join(root, f"{name}-{digest}{opt}.so")
+    lib = os.path.join(root, f"{name}-{digest}{''.join(opt.split())}.so")
     bad = None
     if os.path.exists(lib):
         try:

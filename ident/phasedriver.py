@@ -127,6 +127,7 @@ static void si_sub_advance(int calm, double* y, const double* z, double span, do
 #define SI_FD(xin, out) arg[0] = xin; res[0] = out; \
   if (calm) si_fd_calm(arg, res, iw, w, 0); else si_fd(arg, res, iw, w, 0);
   for (m = 0; m < n; m++) {{
+    int moved = 0;
     SI_FD(y, k1)
     for (i = 0; i < SI_ND; i++) yt[i] = y[i] + hh / 2 * k1[i];
     SI_FD(yt, k2)
@@ -134,7 +135,14 @@ static void si_sub_advance(int calm, double* y, const double* z, double span, do
     SI_FD(yt, k3)
     for (i = 0; i < SI_ND; i++) yt[i] = y[i] + hh * k3[i];
     SI_FD(yt, k4)
-    for (i = 0; i < SI_ND; i++) y[i] += hh / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    for (i = 0; i < SI_ND; i++) {{
+      double yn = y[i] + hh / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+      moved |= yn != y[i];
+      y[i] = yn;
+    }}
+    /* a substep that left y unchanged has reached a fixed point of the substep map (the same
+       y, z and hh give the same result): the remaining substeps would repeat it exactly */
+    if (!moved) break;
   }}
 #undef SI_FD
 #endif

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -54,9 +55,12 @@ FALLBACK_REFINE = 2
 #: the integration method of `simulate`
 METHOD = "dp54"
 CHUNK = 64  # steps per call of the sweep (the Python path)
-#: gcc flag of the integrator library: -O2 and -O3 run the driver no faster (measured on the
-#: KVLCC2 L7 turn and zig-zag, interleaved) and compile 25 % and 55 % longer
-CC_OPT = "-O1"
+#: gcc flags of the integrator library. -O3 with -fno-math-errno (libm's errno is never read)
+#: and -fno-semantic-interposition (the driver's calls of the exported right-hand side are
+#: then bound, and inlined, within the library) runs the driver 15-20 % faster than -O1 on
+#: the KVLCC2 L7 turn and zig-zag (interleaved), with bitwise the same rows, and compiles in
+#: twice the time (0.7 s against 0.35 s of gcc for that ship); -O2 or -O3 alone gain < 3 %
+CC_OPT = "-O3 -fno-math-errno -fno-semantic-interposition"
 EVENT_TOL = 1e-5  # s, event time tolerance of the root refinement
 
 
@@ -615,8 +619,44 @@ def simulate(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, co
     u0 is the ship's service speed. Raises UserError for bad input and ManoeuvreError (exit 2)
     when a phase's event does not occur within its time limit.
     """
-    return run_setup(prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions,
-                             **overrides), METHOD)
+    return run_setup(_prepared(ship, manoeuvre, u0, rps, rudder_rate, case, conditions,
+                               overrides), METHOD)
+
+
+#: how many prepared runs `simulate` keeps (`_prepared`)
+PREPARED_MAX = 128
+_PREPARED = OrderedDict()  # request key -> (the ship as given, its RunSetup), most recent last
+
+
+def _prepared(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, overrides):
+    """`prepare`'s RunSetup for a request, reused when the same request comes again (the
+    set-up is about as costly as the compiled run itself).
+
+    The key holds everything `prepare` reads: the ship object (kept alive with its entry, so
+    its id is not reused) with its parameter values (a ship's parameters changed in place
+    are another request), the manoeuvre, u0, rps, rudder_rate, the case, the conditions and
+    the overrides. A request that cannot be keyed (an unhashable condition value) is prepared
+    anew; so is a ship given by a trial file's path, whose ship is built anew each time."""
+    ship = _resolve_ship(ship, case)
+    try:
+        cond_key = (conditions if conditions is None or isinstance(conditions, Conditions)
+                    else tuple(sorted(dict(conditions).items())))
+        key = (id(ship), ship.params.values.tobytes(), manoeuvre, u0, rps, rudder_rate, case,
+               cond_key, tuple(sorted(overrides.items())))
+        hash(key)
+    except TypeError:
+        return prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, **overrides)
+    hit = _PREPARED.get(key)
+    if hit is not None and hit[0] is ship:
+        _PREPARED.move_to_end(key)
+        return hit[1]
+    setup = prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, **overrides)
+    for a in (setup.x0, setup.u_base, setup.p, setup.e):
+        a.setflags(write=False)  # shared by every run of this request
+    _PREPARED[key] = (ship, setup)
+    while len(_PREPARED) > PREPARED_MAX:
+        _PREPARED.popitem(last=False)
+    return setup
 
 
 def tolerances(ship, U0, x0, rtol=RTOL):

@@ -20,6 +20,7 @@ ship to starboard.
 
 import copy
 import math
+import threading
 from collections.abc import Mapping, Sequence
 
 import casadi as ca
@@ -462,7 +463,11 @@ class Ship:
             dx/dt, in state_names order (per second).
         """
         e = np.zeros(self.ne) if e is None else e
-        return self.rhs(x, u, self._p(p), e).full().ravel()
+        p = self._p(p)
+        fast = _numeric(self.rhs, (x, u, p, e))
+        if fast is not None:
+            return fast
+        return self.rhs(x, u, p, e).full().ravel()
 
     def aux_values(self, x, u, p=None, e=None):
         """The numeric auxiliary outputs (forces, accelerations, what components publish).
@@ -623,3 +628,45 @@ def _positive(value, what, unit):
     if not math.isfinite(x) or x <= 0:
         raise UserError(f"{what} must be positive and finite, got {value!r} {unit}")
     return x
+
+
+_NUMERIC = {}  # (id(rhs), thread) -> (rhs, buffers): rhs kept alive so that its id stays unique
+
+
+def _numeric(f, args):
+    """f's first output (a flat array) at numeric arguments, through the Function's
+    preallocated buffers (casadi Function.buffer), or None when an argument is not numeric
+    (symbolic, a DM) or not of its input's size: the caller then calls f as usual.
+
+    The same evaluation in CasADi's virtual machine as a plain call (bitwise the same values),
+    without converting each argument to a DM, which is most of a plain call's cost (the
+    steady-point solves evaluate the right-hand side some 15 times per run). One set of buffers
+    per function and thread (a buffer is not thread-safe)."""
+    if not all(isinstance(a, (np.ndarray, list, tuple, float, int)) for a in args):
+        return None
+    key = (id(f), threading.get_ident())
+    entry = _NUMERIC.get(key)
+    if entry is None or entry[0] is not f:
+        if not all(f.sparsity_in(i).is_dense() for i in range(f.n_in())):
+            return None
+        buf, trigger = f.buffer()
+        ins = [np.zeros(f.nnz_in(i)) for i in range(f.n_in())]
+        out = np.zeros(f.nnz_out(0))
+        for i, a in enumerate(ins):
+            buf.set_arg(i, memoryview(a))
+        buf.set_res(0, memoryview(out))
+        for i in range(1, f.n_out()):  # outputs not asked for are written nowhere
+            buf.set_res(i, memoryview(np.zeros(f.nnz_out(i))))
+        entry = _NUMERIC[key] = (f, buf, trigger, ins, out)
+    _, _, trigger, ins, out = entry
+    if len(args) != len(ins):
+        return None
+    for a, v in zip(ins, args):
+        if not isinstance(v, np.ndarray):
+            v = np.asarray(v, dtype=float)
+        if v.size != a.size:
+            return None
+        a[:] = v.reshape(-1)
+    trigger()
+    return out.copy()
+

@@ -30,6 +30,8 @@ import numpy as np
 __all__ = ["Traj", "crossing_time", "value_at", "track_length", "fit_circle", "pitch_columns",
            "lateral_speed", "lateral_peak_time", "SPEED_FRACTION", "LATERAL_PEAK_EVENT"]
 
+#: rows in the first window of a crossing search (`_bracket`)
+SCAN_WINDOW = 64
 #: fraction of the final (or maximum) speed that defines time_to_speed_s
 SPEED_FRACTION = 0.95
 #: the name of the transcription's event at the largest lateral speed |v| (lateral_speed_pct)
@@ -60,7 +62,7 @@ def _bracket(t, y, level, direction=0, after=None):
         if t.size == 0 or after > t[-1]:
             return None
         if after > t[0]:
-            i0 = int(np.searchsorted(t, after, side="right"))  # the first row later than after
+            i0 = int(t.searchsorted(after, side="right"))  # the first row later than after
             head = (float(after), value_at(t, y, after))
     n = t.size - i0 + (head is not None)
     if n < 2:
@@ -78,14 +80,22 @@ def _bracket(t, y, level, direction=0, after=None):
         if hits(lo, hi):
             frac = -lo / (hi - lo)
             return head[0] + frac * (float(t[i0]) - head[0]), 0, frac
-    d = y[i0:] - level
-    idx = np.flatnonzero(hits(d[:-1], d[1:]))
-    if idx.size == 0:
-        return None
-    k = int(idx[0])
-    frac = float(-d[k] / (d[k + 1] - d[k]))
-    i = i0 + k
-    return float(t[i] + frac * (t[i + 1] - t[i])), k + (head is not None), frac
+    # The rows are scanned in windows growing fourfold from SCAN_WINDOW: the first crossing
+    # is mostly a few dozen rows on (the next event of a zig-zag or a turn), where a scan of
+    # the whole series would cost more than the rest of the call. Windows overlap by a row,
+    # so every bracket is tested once, in order.
+    start, width = i0, SCAN_WINDOW
+    while start < t.size - 1:
+        stop = min(t.size, start + width + 1)
+        d = y[start:stop] - level
+        idx = np.flatnonzero(hits(d[:-1], d[1:]))
+        if idx.size:
+            j = int(idx[0])
+            frac = float(-d[j] / (d[j + 1] - d[j]))
+            i = start + j
+            return float(t[i] + frac * (t[i + 1] - t[i])), i - i0 + (head is not None), frac
+        start, width = stop - 1, 4 * width
+    return None
 
 
 def crossing_time(t, y, level, direction=0, after=None):
@@ -113,7 +123,7 @@ def value_at(t, y, t_star):
     y = np.asarray(y, dtype=float)
     if t.size == 0 or not (t[0] <= t_star <= t[-1]):
         raise ValueError(f"t_star={t_star!r} is outside the time range of the trajectory")
-    i = int(np.searchsorted(t, t_star, side="left"))
+    i = int(t.searchsorted(t_star, side="left"))
     if t[i] == t_star:
         return float(y[i])
     t_lo, t_hi = t[i - 1], t[i]
