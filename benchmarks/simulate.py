@@ -8,7 +8,9 @@ warm.
 
 Prints wall times (median of N repeats), the speed-up, each manoeuvre's largest metric error
 against RK4 at 160 steps per L/U (the converged reference of tests/test_regression.py), the
-metric differences from shipmmg with their causes, and the machine's load average. Needs
+metric differences from shipmmg with their causes, the batch's wall time per manoeuvre beyond
+its set-up (the worker pool started and its first runs collected) on two worker processes and
+in one, and the machine's load average. Needs
 `pip install '.[bench]'` for shipmmg.
 """
 
@@ -252,6 +254,18 @@ def main(argv=None):
                            1e3 * (t_batch - t_setup) / (len(runs) - workers),
                        "cpu_ms_per_manoeuvre": 1e3 * cpu_batch / len(runs),
                        "failed": int((df["error"] != "").sum())}
+    # the same batch in this process alone (no pool): its set-up is one run done and collected
+    t_setup1, _ = _median_time(lambda: simulate_many(ship, runs[:1], processes=1), 3)
+    before = os.times()
+    t_batch1, df1 = _median_time(lambda: simulate_many(ship, runs, processes=1), 1)
+    after = os.times()
+    report["batch_1_worker"] = {
+        "runs": len(runs), "workers": 1, "wall_s": t_batch1, "setup_s": t_setup1,
+        "ms_per_manoeuvre": 1e3 * t_batch1 / len(runs),
+        "ms_per_manoeuvre_beyond_setup": 1e3 * (t_batch1 - t_setup1) / (len(runs) - 1),
+        "cpu_ms_per_manoeuvre": 1e3 * sum(getattr(after, f) - getattr(before, f)
+                                          for f in ("user", "system")) / len(runs),
+        "failed": int((df1["error"] != "").sum())}
     t_loop, _ = _median_time(
         lambda: [simulate(ship, r["manoeuvre"], u0=r["u0"]) for r in runs[:50]], 1)
     report["batch"]["single_loop_ms_per_manoeuvre"] = 1e3 * t_loop / 50
@@ -291,6 +305,11 @@ def main(argv=None):
           f"{b['setup_s'] * 1e3:.0f} ms (one at a time: "
           f"{b['single_loop_ms_per_manoeuvre']:.2f} ms), {b['failed']} failed; CPU time "
           f"{b['cpu_ms_per_manoeuvre']:.3f} ms per manoeuvre (all processes)")
+    b1 = report["batch_1_worker"]
+    print(f"the same batch in one process: {b1['wall_s']:.2f} s, "
+          f"{b1['ms_per_manoeuvre_beyond_setup']:.3f} ms per manoeuvre beyond the set-up of "
+          f"{b1['setup_s'] * 1e3:.1f} ms, {b1['failed']} failed; CPU time "
+          f"{b1['cpu_ms_per_manoeuvre']:.3f} ms per manoeuvre")
     if "main_job" in report:
         mj = report["main_job"]
         for label in ("shipident", "baseline"):

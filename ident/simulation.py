@@ -278,8 +278,10 @@ class _Run:
     `method` "rk4" steps RK4 at h (the only method of the Python path); "dp54" takes
     error-controlled steps in C (relative tolerance `rtol`, absolute `atol` per state)."""
 
-    def __init__(self, ship, integ, p, e, u_base, h, method="rk4", rtol=RTOL, atol=None):
+    def __init__(self, ship, integ, p, e, u_base, h, method="rk4", rtol=RTOL, atol=None,
+                 memo=None):
         self.ship, self.integ, self.u_base, self.h = ship, integ, u_base, h
+        self.memo = {} if memo is None else memo  # the driver's phase tables, by chain and h
         if method not in ("rk4", "dp54"):
             raise ValueError(f"unknown integration method {method!r}")
         self.method, self.rtol, self.atol = method, rtol, atol
@@ -333,12 +335,19 @@ class _Run:
             for phase in phases:
                 x, t = self.phase_chunks(x, t, phase)
             return x, t
-        specs = []
-        for phase in phases:
-            ev = phase.event
-            ix = -1 if ev.expr == "U" else self.idx[ev.expr]
-            specs.append((self.controls(phase.orders), ev.level, ev.direction,
-                          self._max_steps(phase), ix, self.idx.get("u", 0), self.idx.get("v", 0)))
+        key = ("specs", id(phases), self.h)
+        hit = self.memo.get(key)
+        if hit is not None and hit[0] is phases:
+            specs = hit[1]
+        else:
+            specs = []
+            for phase in phases:
+                ev = phase.event
+                ix = -1 if ev.expr == "U" else self.idx[ev.expr]
+                specs.append((self.controls(phase.orders), ev.level, ev.direction,
+                              self._max_steps(phase), ix, self.idx.get("u", 0),
+                              self.idx.get("v", 0)))
+            self.memo[key] = (phases, specs)  # phases kept alive: its id stays unique
         dp = self.method == "dp54"
         atol = self.atol if self.atol is not None else self.rtol * np.maximum(np.abs(x), 1.0)
         rows, info = self.integ.driver.run(
@@ -462,7 +471,11 @@ def illinois(g, g0, g1, xtol):
 
 
 def _frozen(a):
-    """A read-only float copy (FastCall then copies it into its buffer only once)."""
+    """A read-only float copy (FastCall then copies it into its buffer only once); a
+    read-only float array is returned as it is."""
+    if (isinstance(a, np.ndarray) and a.dtype == float and not a.flags.writeable
+            and a.base is None):
+        return a
     a = np.array(a, dtype=float)
     a.setflags(write=False)
     return a
@@ -507,6 +520,9 @@ class RunSetup:
     n: float
     steady: bool
     notes: list
+    #: what every run of this set-up computes alike (`run_setup`: the tolerances, the driver's
+    #: phase table); not copied by dataclasses.replace, whose copy may differ
+    memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
 
 def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, conditions=None,
@@ -632,28 +648,28 @@ def _prepared(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, overrides
     """`prepare`'s RunSetup for a request, reused when the same request comes again (the
     set-up is about as costly as the compiled run itself).
 
-    The key holds everything `prepare` reads: the ship object (kept alive with its entry, so
-    its id is not reused) with its parameter values (a ship's parameters changed in place
-    are another request), the manoeuvre, u0, rps, rudder_rate, the case, the conditions and
-    the overrides. A request that cannot be keyed (an unhashable condition value) is prepared
-    anew; so is a ship given by a trial file's path, whose ship is built anew each time."""
+    The key holds everything `prepare` reads: the ship object and its ParameterSet (both kept
+    alive with the entry, so that their ids are not reused; a ParameterSet is immutable, and
+    a ship given other parameters is another key), the manoeuvre, u0, rps, rudder_rate, the
+    case, the conditions and the overrides. A request that cannot be keyed (an unhashable
+    condition value) is prepared anew."""
     ship = _resolve_ship(ship, case)
     try:
         cond_key = (conditions if conditions is None or isinstance(conditions, Conditions)
                     else tuple(sorted(dict(conditions).items())))
-        key = (id(ship), ship.params.values.tobytes(), manoeuvre, u0, rps, rudder_rate, case,
-               cond_key, tuple(sorted(overrides.items())))
+        key = (id(ship), id(ship.params), manoeuvre, u0, rps, rudder_rate, case, cond_key,
+               tuple(sorted(overrides.items())))
         hash(key)
     except TypeError:
         return prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, **overrides)
     hit = _PREPARED.get(key)
-    if hit is not None and hit[0] is ship:
+    if hit is not None and hit[0] is ship and hit[1] is ship.params:
         _PREPARED.move_to_end(key)
-        return hit[1]
+        return hit[2]
     setup = prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, **overrides)
     for a in (setup.x0, setup.u_base, setup.p, setup.e):
         a.setflags(write=False)  # shared by every run of this request
-    _PREPARED[key] = (ship, setup)
+    _PREPARED[key] = (ship, ship.params, setup)
     while len(_PREPARED) > PREPARED_MAX:
         _PREPARED.popitem(last=False)
     return setup
@@ -679,8 +695,11 @@ def run_setup(setup, method="rk4"):
     h = setup.h
     if method == "dp54" and integ.driver is None:
         method, h = "rk4", h / FALLBACK_REFINE
+    atol = setup.memo.get("atol")
+    if atol is None:
+        atol = setup.memo["atol"] = _frozen(tolerances(setup.ship, setup.U0, setup.x0))
     run = _Run(setup.ship, integ, setup.p, setup.e, setup.u_base, h, method=method,
-               atol=tolerances(setup.ship, setup.U0, setup.x0))
+               atol=atol, memo=setup.memo)
     run._append_row(0.0, setup.x0, "order", "")
     run.phases(setup.x0, 0.0, setup.protocol.phases)
     return finish(setup, run.frame(), run.events)

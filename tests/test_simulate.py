@@ -215,6 +215,27 @@ def test_simulate_many_in_worker_processes_matches(ship):
     assert (par["error"] == "").all()
 
 
+def test_a_reused_set_up_follows_the_request(ship):
+    """`simulate` reuses a request's set-up (`_prepared`): another override, other conditions
+    or the ship with other parameters must each get their own run after a cached call, and a
+    request asked again its own metrics, the same as from a set-up prepared anew."""
+    spec, n_r = "turn:35", ship.params["N_r"].value
+    base = simulate(ship, spec, u0=U0, rps=RPS).metrics
+    hi = simulate(ship, spec, u0=U0, rps=RPS, N_r=1.1 * n_r).metrics
+    lo = simulate(ship, spec, u0=U0, rps=RPS, N_r=0.9 * n_r).metrics
+    assert _rel(hi["tactical_diameter_m"], lo["tactical_diameter_m"]) > 1e-2
+    assert _rel(hi["tactical_diameter_m"], base["tactical_diameter_m"]) > 1e-3
+    assert simulate(ship, spec, u0=U0, rps=RPS, N_r=1.1 * n_r).metrics == hi
+    assert simulate(ship, spec, u0=U0, rps=RPS).metrics == base
+    fresh = S.run_setup(S.prepare(ship, spec, u0=U0, rps=RPS, N_r=0.9 * n_r), S.METHOD)
+    assert fresh.metrics == lo
+    assert simulate(ship.with_params(N_r=1.1 * n_r), spec, u0=U0, rps=RPS).metrics == hi
+    drift = simulate(ship, spec, u0=U0, rps=RPS, conditions={"current": "0.2@90"}).metrics
+    assert _rel(drift["advance_m"], base["advance_m"]) > 1e-3
+    slow = simulate(ship, spec, u0=0.9 * U0).metrics
+    assert _rel(slow["advance_m"], base["advance_m"]) > 1e-3
+
+
 def test_manoeuvre_that_never_stops_raises(ship):
     # With the propeller stopped the quadratic resistance only slows the ship like 1/t:
     # u never reaches zero within the time limit.
