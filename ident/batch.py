@@ -20,6 +20,8 @@ from .simulation import _resolve_ship, simulate
 
 #: below this many runs a worker pool costs more than it saves
 PARALLEL_MIN_RUNS = 64
+#: ranges of runs per worker process (`simulate_batch`)
+CHUNKS_PER_WORKER = 8
 
 _JOB = {}  # the ship and runs of the current batch, inherited by forked workers
 
@@ -60,7 +62,10 @@ def simulate_batch(ship, runs, case=None, processes=None):
             from .simulation import Integrator
 
             Integrator.of(ship)
-            step = -(-len(runs) // processes)
+            # CHUNKS_PER_WORKER ranges per worker, handed out as workers free up: runs of one
+            # batch differ in length (a turn at 10 deg takes three times the rows of one at
+            # 35), and one range per worker left one worker idle while the other finished
+            step = -(-len(runs) // (processes * CHUNKS_PER_WORKER))
             chunks = [(a, min(a + step, len(runs))) for a in range(0, len(runs), step)]
             with warnings.catch_warnings():
                 # Python >= 3.12 warns that fork in a threaded process may deadlock; the
@@ -68,7 +73,8 @@ def simulate_batch(ship, runs, case=None, processes=None):
                 warnings.simplefilter("ignore", DeprecationWarning)
                 ctx = multiprocessing.get_context("fork")
                 with ctx.Pool(processes) as pool:
-                    out = [row for part in pool.map(_run_range, chunks) for row in part]
+                    out = [row for part in pool.map(_run_range, chunks, chunksize=1)
+                           for row in part]
     finally:
         _JOB.clear()
     rows = []
