@@ -522,10 +522,14 @@ class PhaseDriver:
             self._out_ptr = self._out.ctypes.data
 
     def run(self, x0, p, e, h, t0, xtol, phases, method=RK4, rtol=0.0, atol=None):
+        return self.run_packed(*self.pack(x0, p, e, h, t0, xtol, phases, method, rtol, atol))
+
+    def pack(self, x0, p, e, h, t0, xtol, phases, method=RK4, rtol=0.0, atol=None):
+        """The input of `run` (arguments as there) as (buffer, phase count, row capacity), for
+        `run_packed`: a caller that repeats one run packs it once."""
         nph, nu, nx = len(phases), self.nu, self.nx
         cap = sum(ph[3] for ph in phases) + nph
-        self._grow(nx + p.size + e.size + _HEAD + nx + nph * (nu + 6), nph, cap)
-        buf = self._in
+        buf = np.zeros(nx + p.size + e.size + _HEAD + nx + nph * (nu + 6))
         a = nx
         buf[:a] = x0
         buf[a:a + p.size] = p
@@ -540,6 +544,13 @@ class PhaseDriver:
             buf[a:a + nu] = u
             buf[a + nu:a + nu + 6] = ev
             a += nu + 6
+        buf.setflags(write=False)
+        return buf, nph, cap
+
+    def run_packed(self, buf, nph, cap):
+        """`run` of a packed input (`pack`): (rows, info) as there."""
+        self._grow(buf.size, nph, cap)
+        self._in[:buf.size] = buf
         n = self.fn(self._in_ptr, self._out_ptr, cap, self._info_ptr)
         info = self._info[:4 + nph]
         self.nfev = int(info[3])

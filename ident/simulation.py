@@ -348,12 +348,22 @@ class _Run:
                               self._max_steps(phase), ix, self.idx.get("u", 0),
                               self.idx.get("v", 0)))
             self.memo[key] = (phases, specs)  # phases kept alive: its id stays unique
-        dp = self.method == "dp54"
-        atol = self.atol if self.atol is not None else self.rtol * np.maximum(np.abs(x), 1.0)
-        rows, info = self.integ.driver.run(
-            np.asarray(x, dtype=float), self.p, self.e, self.h, t, EVENT_TOL, specs,
-            method=phasedriver.DP54 if dp else phasedriver.RK4, rtol=self.rtol if dp else 0.0,
-            atol=atol if dp else None)
+        x = np.asarray(x, dtype=float)
+        key = ("packed", id(phases), self.h, self.method, self.rtol, id(self.atol),
+               x.tobytes(), t)
+        hit = self.memo.get(key)
+        if hit is not None and hit[0] is phases and hit[1] is self.atol:
+            packed = hit[2]
+        else:
+            dp = self.method == "dp54"
+            atol = (self.atol if self.atol is not None
+                    else self.rtol * np.maximum(np.abs(x), 1.0))
+            packed = self.integ.driver.pack(
+                x, self.p, self.e, self.h, t, EVENT_TOL, specs,
+                method=phasedriver.DP54 if dp else phasedriver.RK4,
+                rtol=self.rtol if dp else 0.0, atol=atol if dp else None)
+            self.memo[key] = (phases, self.atol, packed)  # both kept alive: their ids stay unique
+        rows, info = self.integ.driver.run_packed(*packed)
         if rows is None:
             phase = phases[int(info[0])]
             self._fail(phase, int(info[1]), float(info[2]))

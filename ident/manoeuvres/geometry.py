@@ -44,13 +44,24 @@ PEAK_RISE = 1e-3
 
 # --------------------------------------------------------------------------- helpers
 
-def _bracket(t, y, level, direction=0, after=None):
+def _hits(lo, hi, direction):
+    """Where a step from lo to hi (values minus the level) crosses it in `direction`. A row
+    exactly at the level (an event row) ends the bracket that reaches it; a series that merely
+    starts at the level has not crossed it."""
+    up = (lo < 0) & (hi >= 0)
+    down = (lo > 0) & (hi <= 0)
+    return up if direction > 0 else down if direction < 0 else up | down
+
+
+def _bracket(t, y, level, direction=0, after=None, brackets=None):
     """(time, i, frac) of the first crossing of `level` by `y`, or None.
 
     Only crossings strictly after `after` count (None: anywhere in the series). The series is
     cut at `after` by inserting the interpolated value there, so a bracket that straddles
     `after` is still found. `i` and `frac` refer to the cut series and are only meaningful
-    inside this module.
+    inside this module. `brackets`, if given, is every k at which rows k, k + 1 of the whole
+    series cross (`_hits`), in order: searches of one series for one level then share a
+    single scan (`Traj.cross_col`).
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -68,18 +79,19 @@ def _bracket(t, y, level, direction=0, after=None):
     if n < 2:
         return None
 
-    def hits(lo, hi):
-        # A row exactly at the level (an event row) ends the bracket that reaches it; a series
-        # that merely starts at the level has not crossed it.
-        up = (lo < 0) & (hi >= 0)
-        down = (lo > 0) & (hi <= 0)
-        return up if direction > 0 else down if direction < 0 else up | down
-
     if head is not None:  # the bracket from the cut point to the first later row
         lo, hi = head[1] - level, float(y[i0]) - level
-        if hits(lo, hi):
+        if _hits(lo, hi, direction):
             frac = -lo / (hi - lo)
             return head[0] + frac * (float(t[i0]) - head[0]), 0, frac
+    if brackets is not None:
+        j = int(brackets.searchsorted(i0))
+        if j == brackets.size:
+            return None
+        i = int(brackets[j])
+        lo, hi = y[i] - level, y[i + 1] - level
+        frac = float(-lo / (hi - lo))
+        return float(t[i] + frac * (t[i + 1] - t[i])), i - i0 + (head is not None), frac
     # The rows are scanned in windows growing fourfold from SCAN_WINDOW: the first crossing
     # is mostly a few dozen rows on (the next event of a zig-zag or a turn), where a scan of
     # the whole series would cost more than the rest of the call. Windows overlap by a row,
@@ -88,7 +100,7 @@ def _bracket(t, y, level, direction=0, after=None):
     while start < t.size - 1:
         stop = min(t.size, start + width + 1)
         d = y[start:stop] - level
-        idx = np.flatnonzero(hits(d[:-1], d[1:]))
+        idx = np.flatnonzero(_hits(d[:-1], d[1:], direction))
         if idx.size:
             j = int(idx[0])
             frac = float(-d[j] / (d[j + 1] - d[j]))
@@ -213,6 +225,7 @@ class Traj:
         self.t_start = max(float(self.t[0]), 0.0) if self.t.size else 0.0
         self._track = None
         self._cols = {}
+        self._brackets = {}  # (column, sign, level, direction) -> (series, bracket indices)
 
     def col(self, name):
         if name not in self._cols:  # pandas column access is slow; each column is read often
@@ -225,6 +238,20 @@ class Traj:
     def cross(self, y, level, direction=0, after=None):
         return crossing_time(self.t, y, level, direction,
                              self.t_start if after is None else after)
+
+    def cross_col(self, name, level, direction=0, after=None, sign=1.0):
+        """`cross` of the column `name` times `sign` (+1 or -1, exact): the series' brackets
+        of `level` are found in one scan and kept, for manoeuvres that search one series for
+        one level many times (a zig-zag's executes and overshoots)."""
+        key = (name, sign, level, direction)
+        hit = self._brackets.get(key)
+        if hit is None:
+            y = self.col(name) if sign == 1.0 else sign * self.col(name)
+            d = y - level
+            hit = self._brackets[key] = (y, np.flatnonzero(_hits(d[:-1], d[1:], direction)))
+        out = _bracket(self.t, hit[0], level, direction,
+                       self.t_start if after is None else after, brackets=hit[1])
+        return None if out is None else out[0]
 
     def at(self, name, t_star):
         return value_at(self.t, self.col(name), t_star)

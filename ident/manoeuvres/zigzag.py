@@ -91,7 +91,6 @@ class ZigZag(Manoeuvre):
         whose swing has not turned back by the last row has no overshoot yet.
         """
         psi = tr.col("psi")
-        r = tr.col("r")
         PSI = math.radians(self.psi_deg)
         side = 1.0 if self.first == "starboard" else -1.0
         out = {}
@@ -101,11 +100,11 @@ class ZigZag(Manoeuvre):
         # side the rudder last pointed to; the swing then stops where the yaw rate changes
         # sign, and the next execute is on the other side.
         while len(executes) < self.n:
-            t_exec = tr.cross(side * psi, PSI, +1, after)
+            t_exec = tr.cross_col("psi", PSI, +1, after, sign=side)
             if t_exec is None:
                 break
             executes.append(t_exec)
-            t_peak = tr.cross(side * r, 0.0, -1, t_exec)
+            t_peak = tr.cross_col("r", 0.0, -1, t_exec, sign=side)
             if t_peak is None:
                 break
             overshoots.append(math.degrees(abs(tr.at("psi", t_peak)) - PSI))
