@@ -139,11 +139,11 @@ class Turn(Manoeuvre):
         s = _turn_sign(self, psi)
         heading = s * psi  # heading change in the turning direction, rad
         out = {}
-        t90 = tr.cross(heading, math.pi / 2, +1)
+        t90 = tr.cross_col("psi", math.pi / 2, +1, sign=s)
         if t90 is not None:
             out["advance_m"] = tr.at("x0", t90)
             out["transfer_m"] = abs(tr.at("y0", t90))
-        t180 = tr.cross(heading, math.pi, +1)
+        t180 = tr.cross_col("psi", math.pi, +1, sign=s)
         if t180 is not None:
             out["tactical_diameter_m"] = abs(tr.at("y0", t180))
         if heading[tr.t >= tr.t_start].max() >= STEADY_TURN_HEADING_RAD - _HEADING_TOL_RAD:
