@@ -24,8 +24,6 @@ A metric that the trajectory does not let us define is absent from the result, n
 NaN (a turn that never reaches 180 deg has no tactical diameter).
 """
 
-import bisect
-
 import numpy as np
 
 __all__ = ["Traj", "crossing_time", "value_at", "track_length", "fit_circle", "pitch_columns",
@@ -143,17 +141,6 @@ def value_at(t, y, t_star):
     return float(y[i - 1] + (t_star - t_lo) / (t_hi - t_lo) * (y[i] - y[i - 1]))
 
 
-def _value_at_list(t, y, t_star):
-    """`value_at` on lists of floats (the same arithmetic, to the last bit)."""
-    if not t or not (t[0] <= t_star <= t[-1]):
-        raise ValueError(f"t_star={t_star!r} is outside the time range of the trajectory")
-    i = bisect.bisect_left(t, t_star)
-    if t[i] == t_star:
-        return y[i]
-    t_lo, t_hi = t[i - 1], t[i]
-    return y[i - 1] + (t_star - t_lo) / (t_hi - t_lo) * (y[i] - y[i - 1])
-
-
 def track_length(x0, y0):
     """Cumulative path length (m) along the positions x0, y0 (m): 0 at the first row.
 
@@ -253,55 +240,50 @@ class Traj:
 
     def cross_col(self, name, level, direction=0, after=None, sign=1.0):
         """`cross` of the column `name` times `sign` (+1 or -1, exact), the same time to the
-        last bit: the series' brackets of `level` are found in one scan and kept, and each
-        search is scalar arithmetic on them, for manoeuvres that search one series for one
-        level many times (a zig-zag's executes and overshoots)."""
+        last bit: the series' brackets of `level` are found in one scan and kept, for
+        manoeuvres that search one series for one level many times (a zig-zag's executes and
+        overshoots); each search is then `_bracket`'s arithmetic at one bracket."""
         key = (name, sign, level, direction)
         hit = self._brackets.get(key)
         if hit is None:
             y = self.col(name) if sign == 1.0 else sign * self.col(name)
             d = y - level
-            hit = self._brackets[key] = (
-                y.tolist(), np.flatnonzero(_hits(d[:-1], d[1:], direction)).tolist())
-        t, (y, brackets) = self._list("t"), hit
+            hit = self._brackets[key] = (y, np.flatnonzero(_hits(d[:-1], d[1:], direction)))
+        t, (y, brackets) = self.t, hit
         after = self.t_start if after is None else after
-        # `_bracket` on Python floats (IEEE doubles as numpy's): a numpy scalar operation
-        # costs ten times a float's, and a search is a few dozen of them
-        if not t or after > t[-1]:
+        if t.size == 0 or after > t[-1]:
             return None
         i0 = 0
-        if after > t[0]:
-            i0 = bisect.bisect_right(t, after)
-            if i0 == len(t):
+        if after > t[0]:  # the series cut at `after`, as `_bracket` cuts it
+            i0 = int(t.searchsorted(after, side="right"))
+            if i0 == t.size:
                 return None  # only the cut point itself is left
-            lo, hi = _value_at_list(t, y, after) - level, y[i0] - level
+            lo, hi = value_at(t, y, after) - level, float(y[i0]) - level
             if _hits(lo, hi, direction):
-                return after + -lo / (hi - lo) * (t[i0] - after)
-        elif len(t) < 2:
+                frac = -lo / (hi - lo)
+                return after + frac * (float(t[i0]) - after)
+        elif t.size < 2:
             return None
-        j = bisect.bisect_left(brackets, i0)
-        if j == len(brackets):
+        j = int(brackets.searchsorted(i0))
+        if j == brackets.size:
             return None
-        i = brackets[j]
+        i = int(brackets[j])
         lo, hi = y[i] - level, y[i + 1] - level
-        return t[i] + -lo / (hi - lo) * (t[i + 1] - t[i])
-
-    def _list(self, name):
-        """Column `name` as a list of floats (kept)."""
-        key = ("list", name)
-        if key not in self._cols:
-            self._cols[key] = (self.t if name == "t" else self.col(name)).tolist()
-        return self._cols[key]
+        frac = float(-lo / (hi - lo))
+        return float(t[i] + frac * (t[i + 1] - t[i]))
 
     def at(self, name, t_star):
-        return _value_at_list(self._list("t"), self._list(name), t_star)
+        return value_at(self.t, self.col(name), t_star)
 
     def track_to(self, t_star):
         """Path length (m) from t = 0 to t_star."""
-        if self._track is None:
-            self._track = track_length(self.col("x0"), self.col("y0"))
-        return (value_at(self.t, self._track, t_star)
-                - value_at(self.t, self._track, self.t_start))
+        # only the rows up to the first past t_star: a cumulative sum's prefix is the sum of
+        # the prefix, to the last bit, and a zig-zag's initial turning track is an early part
+        k = min(int(self.t.searchsorted(t_star, side="right")) + 1, self.t.size)
+        if self._track is None or self._track.size < k:
+            self._track = track_length(self.col("x0")[:k], self.col("y0")[:k])
+        t = self.t[:self._track.size]
+        return value_at(t, self._track, t_star) - value_at(t, self._track, self.t_start)
 
     def reach_time(self, y, level):
         """First time y reaches `level` from below, t = 0 if it is there already."""
