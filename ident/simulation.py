@@ -19,31 +19,22 @@ detection is not used: casadi's integrator events are experimental (casadi issue
 from __future__ import annotations
 
 import math
-import os
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from . import compiled, phasedriver
-from .conditions import Conditions, conditions_to_json, parse_conditions
+from .conditions import Conditions, parse_conditions
 from .errors import ManoeuvreError, UserError
 from .limits import check_conditions, check_metrics, check_rudder
 from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
 from .models.shallow_water import shallow_water_validity
-from .plots import plot_simulation
 from .ships import ship_from
+from .simresult import COLUMN_UNITS, SimulationResult  # noqa: F401  (the public names)
 
-if TYPE_CHECKING:  # annotations only: matplotlib is imported where a figure is drawn
-    from matplotlib.figure import Figure
-
-#: units of the trajectory's columns (SimulationResult.to_pandas)
-COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
-                "psi": "rad", "delta": "rad", "U": "m/s", "event": "", "phase": ""}
 #: output rows (and RK4 steps) per L/U: RK4's metrics are within 3e-4 relative of 160 steps
 STEPS_PER_LENGTH = 25
 #: the relative tolerance of the error-controlled steps (DP54): every metric of the regression
@@ -162,80 +153,6 @@ def _compile(name, functions, opt="-O2", extra="", symbols=()):
     `extra` C source appended to the generated code and `symbols` the further symbols it must
     export. The cache, its checks and how it heals itself: `shipident.compiled.build`."""
     return compiled.build(name, functions, opt=opt, extra=extra, symbols=symbols)
-
-
-@dataclass
-class SimulationResult:
-    """A simulated manoeuvre. `metrics` is keyed by registry names (registry units);
-    `trajectory` (a DataFrame, made on first use from `columns`, a dict of arrays) has one row
-    per step plus one per event; `events` lists (name, t, phase)."""
-
-    ship: str
-    case: int | None
-    spec: Manoeuvre
-    conditions: Conditions
-    steady_approach: bool
-    L: float
-    u0: float
-    rps: float
-    metrics: dict
-    columns: dict
-    events: list
-    notes: list = field(default_factory=list)
-    operation: object = None
-
-    @property
-    def trajectory(self):
-        if getattr(self, "_frame", None) is None:
-            self._frame = pd.DataFrame(self.columns)
-        return self._frame
-
-    def __iter__(self):  # unpacks like a tuple: metrics, trajectory = simulate(...)
-        return iter((self.metrics, self.trajectory))
-
-    def to_json(self) -> dict:
-        """The contract's `shipident simulate --json` record.
-
-        Returns
-        -------
-        dict
-            ship, case, manoeuvre, conditions, steady_approach, L_m (m), u0_m_s (m/s), rps
-            (1/s), metrics (registry names and units), events (name, t_s, phase), notes.
-        """
-        return {"ship": self.ship, "case": self.case, "manoeuvre": self.spec.text,
-                "conditions": conditions_to_json(self.conditions),
-                "steady_approach": self.steady_approach, "L_m": self.L,
-                "u0_m_s": self.u0, "rps": self.rps, "metrics": self.metrics,
-                "events": [{"name": n, "t_s": t, "phase": ph} for n, t, ph in self.events],
-                "notes": self.notes}
-
-    def to_pandas(self) -> pd.DataFrame:
-        """The trajectory as a DataFrame.
-
-        Returns
-        -------
-        pandas.DataFrame
-            One row per step plus one per event; the unit of each column is in
-            ``frame.attrs["units"]`` (SI: m, s, rad, m/s, rad/s; plant states as their models
-            define them).
-        """
-        frame = self.trajectory.copy()
-        frame.attrs["units"] = {c: COLUMN_UNITS.get(c, "") for c in frame.columns}
-        return frame
-
-    def plot(self, path: str | os.PathLike | None = None) -> Figure:
-        """Track and time histories; saved to `path` (PNG) if given.
-
-        Parameters
-        ----------
-        path : str, optional
-            Where to save the figure (PNG).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
-        return plot_simulation(self, path)
 
 
 def _resolve_ship(ship, case):
