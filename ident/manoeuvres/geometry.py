@@ -132,13 +132,15 @@ def value_at(t, y, t_star):
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
-    if t.size == 0 or not (t[0] <= t_star <= t[-1]):
+    # Python floats (.item): the same IEEE arithmetic as numpy's scalars, at a third the cost
+    if t.size == 0 or not (t.item(0) <= t_star <= t.item(-1)):
         raise ValueError(f"t_star={t_star!r} is outside the time range of the trajectory")
     i = int(t.searchsorted(t_star, side="left"))
-    if t[i] == t_star:
-        return float(y[i])
-    t_lo, t_hi = t[i - 1], t[i]
-    return float(y[i - 1] + (t_star - t_lo) / (t_hi - t_lo) * (y[i] - y[i - 1]))
+    t_hi = t.item(i)
+    if t_hi == t_star:
+        return y.item(i)
+    t_lo, y_lo = t.item(i - 1), y.item(i - 1)
+    return y_lo + (t_star - t_lo) / (t_hi - t_lo) * (y.item(i) - y_lo)
 
 
 def track_length(x0, y0):
@@ -251,26 +253,27 @@ class Traj:
             hit = self._brackets[key] = (y, np.flatnonzero(_hits(d[:-1], d[1:], direction)))
         t, (y, brackets) = self.t, hit
         after = self.t_start if after is None else after
-        if t.size == 0 or after > t[-1]:
+        if t.size == 0 or after > t.item(-1):
             return None
         i0 = 0
-        if after > t[0]:  # the series cut at `after`, as `_bracket` cuts it
+        if after > t.item(0):  # the series cut at `after`, as `_bracket` cuts it
             i0 = int(t.searchsorted(after, side="right"))
             if i0 == t.size:
                 return None  # only the cut point itself is left
-            lo, hi = value_at(t, y, after) - level, float(y[i0]) - level
+            lo, hi = value_at(t, y, after) - level, y.item(i0) - level
             if _hits(lo, hi, direction):
                 frac = -lo / (hi - lo)
-                return after + frac * (float(t[i0]) - after)
+                return after + frac * (t.item(i0) - after)
         elif t.size < 2:
             return None
         j = int(brackets.searchsorted(i0))
         if j == brackets.size:
             return None
         i = int(brackets[j])
-        lo, hi = y[i] - level, y[i + 1] - level
-        frac = float(-lo / (hi - lo))
-        return float(t[i] + frac * (t[i + 1] - t[i]))
+        lo, hi = y.item(i) - level, y.item(i + 1) - level
+        frac = -lo / (hi - lo)
+        t_i = t.item(i)
+        return t_i + frac * (t.item(i + 1) - t_i)
 
     def at(self, name, t_star):
         return value_at(self.t, self.col(name), t_star)
