@@ -198,10 +198,24 @@ def _flat(name, value, out, suffix=""):
         out[f"{name}{suffix}"] = value
 
 
+def _ship(job: SweepJob):
+    """The ship of `job`, kept in this (worker) process: a trial file is parsed again only when
+    its modification time or size changed (its parse costs some 60 ms, a run about 1 ms)."""
+    stamp = None
+    if looks_like_file(job.ship):
+        try:
+            st = os.stat(job.ship)
+            stamp = (st.st_mtime_ns, st.st_size)
+        except OSError:
+            return ship_from(job.ship, job.case)  # its error, as the run reports it
+    return worker_cache(("ship", job.ship, job.case, stamp),
+                        lambda: ship_from(job.ship, job.case))
+
+
 def warm(job: SweepJob) -> None:
     """Build what every run of `job` needs in this (worker) process: the ship, and the fitted
     model with a fit."""
-    ship_from(job.ship, job.case)
+    _ship(job)
     if job.fit is not None:
         worker_cache(("fit", job.fit, job.fit_id, job.case),
                      lambda: FittedModel(load_fit(job.fit), case=job.case))
@@ -213,7 +227,7 @@ def run_point(job: SweepJob, point: dict) -> dict:
     row = dict(point)
     metrics = {}
     try:
-        ship = ship_from(job.ship, job.case)
+        ship = _ship(job)
         spec = spec_for(job.spec, point)
         given = conditions_for(job.given, point, job.kinds)
         overrides = {**job.overrides, **{k: v for k, v in point.items()
