@@ -50,7 +50,7 @@ CHUNK = 64  # steps per call of the sweep (the Python path)
 #: and -fno-semantic-interposition (the driver's calls of the exported right-hand side are
 #: then bound, and inlined, within the library) runs the driver 15-20 % faster than -O1 on
 #: the KVLCC2 L7 turn and zig-zag (interleaved), with bitwise the same rows, and compiles in
-#: twice the time (0.7 s against 0.35 s of gcc for that ship); -O2 or -O3 alone gain < 3 %
+#: twice the time (0.7 s against 0.35 s of gcc for that ship); -O2 or -O3 alone gain 0-5 %
 CC_OPT = "-O3 -fno-math-errno -fno-semantic-interposition"
 EVENT_TOL = 1e-5  # s, event time tolerance of the root refinement
 
@@ -560,7 +560,8 @@ def simulate(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, co
     With u0 and rps both given the run starts from that speed at those revolutions and
     `steady_approach` is False; with one, the other is the self-propulsion point; with neither,
     u0 is the ship's service speed. Raises UserError for bad input and ManoeuvreError (exit 2)
-    when a phase's event does not occur within its time limit.
+    when a phase's event does not occur within its time limit. A request made again reuses
+    its set-up (`_prepared`: the same ship, parameters, manoeuvre, conditions and overrides).
     """
     return run_setup(_prepared(ship, manoeuvre, u0, rps, rudder_rate, case, conditions,
                                overrides), METHOD)

@@ -654,11 +654,13 @@ def _numeric(f, args):
         out = np.zeros(f.nnz_out(0))
         for i, a in enumerate(ins):
             buf.set_arg(i, memoryview(a))
-        buf.set_res(0, memoryview(out))
-        for i in range(1, f.n_out()):  # outputs not asked for are written nowhere
-            buf.set_res(i, memoryview(np.zeros(f.nnz_out(i))))
-        entry = _NUMERIC[key] = (f, buf, trigger, ins, out)
-    _, _, trigger, ins, out = entry
+        # the other outputs go to scratch arrays, kept with the entry as the inputs are: the
+        # buffer holds their addresses, not references
+        scratch = [np.zeros(f.nnz_out(i)) for i in range(1, f.n_out())]
+        for i, a in enumerate([out, *scratch]):
+            buf.set_res(i, memoryview(a))
+        entry = _NUMERIC[key] = (f, buf, trigger, ins, out, scratch)
+    _, _, trigger, ins, out, _ = entry
     if len(args) != len(ins):
         return None
     for a, v in zip(ins, args):
