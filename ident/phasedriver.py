@@ -127,6 +127,7 @@ static void si_sub_advance(int calm, double* y, const double* z, double span, do
 #define SI_FD(xin, out) arg[0] = xin; res[0] = out; \
   if (calm) si_fd_calm(arg, res, iw, w, 0); else si_fd(arg, res, iw, w, 0);
   for (m = 0; m < n; m++) {{
+    int moved = 0;
     SI_FD(y, k1)
     for (i = 0; i < SI_ND; i++) yt[i] = y[i] + hh / 2 * k1[i];
     SI_FD(yt, k2)
@@ -134,7 +135,14 @@ static void si_sub_advance(int calm, double* y, const double* z, double span, do
     SI_FD(yt, k3)
     for (i = 0; i < SI_ND; i++) yt[i] = y[i] + hh * k3[i];
     SI_FD(yt, k4)
-    for (i = 0; i < SI_ND; i++) y[i] += hh / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    for (i = 0; i < SI_ND; i++) {{
+      double yn = y[i] + hh / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+      moved |= yn != y[i];
+      y[i] = yn;
+    }}
+    /* a substep that left y unchanged has reached a fixed point of the substep map (the same
+       y, z and hh give the same result): the remaining substeps would repeat it exactly */
+    if (!moved) break;
   }}
 #undef SI_FD
 #endif
@@ -514,10 +522,14 @@ class PhaseDriver:
             self._out_ptr = self._out.ctypes.data
 
     def run(self, x0, p, e, h, t0, xtol, phases, method=RK4, rtol=0.0, atol=None):
+        return self.run_packed(*self.pack(x0, p, e, h, t0, xtol, phases, method, rtol, atol))
+
+    def pack(self, x0, p, e, h, t0, xtol, phases, method=RK4, rtol=0.0, atol=None):
+        """The input of `run` (arguments as there) as (buffer, phase count, row capacity), for
+        `run_packed`: a caller that repeats one run packs it once."""
         nph, nu, nx = len(phases), self.nu, self.nx
         cap = sum(ph[3] for ph in phases) + nph
-        self._grow(nx + p.size + e.size + _HEAD + nx + nph * (nu + 6), nph, cap)
-        buf = self._in
+        buf = np.zeros(nx + p.size + e.size + _HEAD + nx + nph * (nu + 6))
         a = nx
         buf[:a] = x0
         buf[a:a + p.size] = p
@@ -532,6 +544,13 @@ class PhaseDriver:
             buf[a:a + nu] = u
             buf[a + nu:a + nu + 6] = ev
             a += nu + 6
+        buf.setflags(write=False)
+        return buf, nph, cap
+
+    def run_packed(self, buf, nph, cap):
+        """`run` of a packed input (`pack`): (rows, info) as there."""
+        self._grow(buf.size, nph, cap)
+        self._in[:buf.size] = buf
         n = self.fn(self._in_ptr, self._out_ptr, cap, self._info_ptr)
         info = self._info[:4 + nph]
         self.nfev = int(info[3])

@@ -19,30 +19,22 @@ detection is not used: casadi's integrator events are experimental (casadi issue
 from __future__ import annotations
 
 import math
-import os
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from . import compiled, phasedriver
-from .conditions import Conditions, conditions_to_json, parse_conditions
+from .conditions import Conditions, parse_conditions
 from .errors import ManoeuvreError, UserError
 from .limits import check_conditions, check_metrics, check_rudder
 from .manoeuvres import DEG, Manoeuvre, Protocol, parse_spec
 from .models.shallow_water import shallow_water_validity
-from .plots import plot_simulation
 from .ships import ship_from
+from .simresult import COLUMN_UNITS, SimulationResult  # noqa: F401  (the public names)
 
-if TYPE_CHECKING:  # annotations only: matplotlib is imported where a figure is drawn
-    from matplotlib.figure import Figure
-
-#: units of the trajectory's columns (SimulationResult.to_pandas)
-COLUMN_UNITS = {"t": "s", "u": "m/s", "v": "m/s", "r": "rad/s", "x0": "m", "y0": "m",
-                "psi": "rad", "delta": "rad", "U": "m/s", "event": "", "phase": ""}
 #: output rows (and RK4 steps) per L/U: RK4's metrics are within 3e-4 relative of 160 steps
 STEPS_PER_LENGTH = 25
 #: the relative tolerance of the error-controlled steps (DP54): every metric of the regression
@@ -54,9 +46,12 @@ FALLBACK_REFINE = 2
 #: the integration method of `simulate`
 METHOD = "dp54"
 CHUNK = 64  # steps per call of the sweep (the Python path)
-#: gcc flag of the integrator library: -O2 and -O3 run the driver no faster (measured on the
-#: KVLCC2 L7 turn and zig-zag, interleaved) and compile 25 % and 55 % longer
-CC_OPT = "-O1"
+#: gcc flags of the integrator library. -O3 with -fno-math-errno (libm's errno is never read)
+#: and -fno-semantic-interposition (the driver's calls of the exported right-hand side are
+#: then bound, and inlined, within the library) runs the driver 15-20 % faster than -O1 on
+#: the KVLCC2 L7 turn and zig-zag (interleaved), with bitwise the same rows, and compiles in
+#: twice the time (0.7 s against 0.35 s of gcc for that ship); -O2 or -O3 alone gain 0-5 %
+CC_OPT = "-O3 -fno-math-errno -fno-semantic-interposition"
 EVENT_TOL = 1e-5  # s, event time tolerance of the root refinement
 
 
@@ -160,80 +155,6 @@ def _compile(name, functions, opt="-O2", extra="", symbols=()):
     return compiled.build(name, functions, opt=opt, extra=extra, symbols=symbols)
 
 
-@dataclass
-class SimulationResult:
-    """A simulated manoeuvre. `metrics` is keyed by registry names (registry units);
-    `trajectory` (a DataFrame, made on first use from `columns`, a dict of arrays) has one row
-    per step plus one per event; `events` lists (name, t, phase)."""
-
-    ship: str
-    case: int | None
-    spec: Manoeuvre
-    conditions: Conditions
-    steady_approach: bool
-    L: float
-    u0: float
-    rps: float
-    metrics: dict
-    columns: dict
-    events: list
-    notes: list = field(default_factory=list)
-    operation: object = None
-
-    @property
-    def trajectory(self):
-        if getattr(self, "_frame", None) is None:
-            self._frame = pd.DataFrame(self.columns)
-        return self._frame
-
-    def __iter__(self):  # unpacks like a tuple: metrics, trajectory = simulate(...)
-        return iter((self.metrics, self.trajectory))
-
-    def to_json(self) -> dict:
-        """The contract's `shipident simulate --json` record.
-
-        Returns
-        -------
-        dict
-            ship, case, manoeuvre, conditions, steady_approach, L_m (m), u0_m_s (m/s), rps
-            (1/s), metrics (registry names and units), events (name, t_s, phase), notes.
-        """
-        return {"ship": self.ship, "case": self.case, "manoeuvre": self.spec.text,
-                "conditions": conditions_to_json(self.conditions),
-                "steady_approach": self.steady_approach, "L_m": self.L,
-                "u0_m_s": self.u0, "rps": self.rps, "metrics": self.metrics,
-                "events": [{"name": n, "t_s": t, "phase": ph} for n, t, ph in self.events],
-                "notes": self.notes}
-
-    def to_pandas(self) -> pd.DataFrame:
-        """The trajectory as a DataFrame.
-
-        Returns
-        -------
-        pandas.DataFrame
-            One row per step plus one per event; the unit of each column is in
-            ``frame.attrs["units"]`` (SI: m, s, rad, m/s, rad/s; plant states as their models
-            define them).
-        """
-        frame = self.trajectory.copy()
-        frame.attrs["units"] = {c: COLUMN_UNITS.get(c, "") for c in frame.columns}
-        return frame
-
-    def plot(self, path: str | os.PathLike | None = None) -> Figure:
-        """Track and time histories; saved to `path` (PNG) if given.
-
-        Parameters
-        ----------
-        path : str, optional
-            Where to save the figure (PNG).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
-        return plot_simulation(self, path)
-
-
 def _resolve_ship(ship, case):
     if isinstance(ship, str):
         return ship_from(ship, case)
@@ -274,8 +195,10 @@ class _Run:
     `method` "rk4" steps RK4 at h (the only method of the Python path); "dp54" takes
     error-controlled steps in C (relative tolerance `rtol`, absolute `atol` per state)."""
 
-    def __init__(self, ship, integ, p, e, u_base, h, method="rk4", rtol=RTOL, atol=None):
+    def __init__(self, ship, integ, p, e, u_base, h, method="rk4", rtol=RTOL, atol=None,
+                 memo=None):
         self.ship, self.integ, self.u_base, self.h = ship, integ, u_base, h
+        self.memo = {} if memo is None else memo  # the driver's phase tables, by chain and h
         if method not in ("rk4", "dp54"):
             raise ValueError(f"unknown integration method {method!r}")
         self.method, self.rtol, self.atol = method, rtol, atol
@@ -329,18 +252,35 @@ class _Run:
             for phase in phases:
                 x, t = self.phase_chunks(x, t, phase)
             return x, t
-        specs = []
-        for phase in phases:
-            ev = phase.event
-            ix = -1 if ev.expr == "U" else self.idx[ev.expr]
-            specs.append((self.controls(phase.orders), ev.level, ev.direction,
-                          self._max_steps(phase), ix, self.idx.get("u", 0), self.idx.get("v", 0)))
-        dp = self.method == "dp54"
-        atol = self.atol if self.atol is not None else self.rtol * np.maximum(np.abs(x), 1.0)
-        rows, info = self.integ.driver.run(
-            np.asarray(x, dtype=float), self.p, self.e, self.h, t, EVENT_TOL, specs,
-            method=phasedriver.DP54 if dp else phasedriver.RK4, rtol=self.rtol if dp else 0.0,
-            atol=atol if dp else None)
+        key = ("specs", id(phases), self.h)
+        hit = self.memo.get(key)
+        if hit is not None and hit[0] is phases:
+            specs = hit[1]
+        else:
+            specs = []
+            for phase in phases:
+                ev = phase.event
+                ix = -1 if ev.expr == "U" else self.idx[ev.expr]
+                specs.append((self.controls(phase.orders), ev.level, ev.direction,
+                              self._max_steps(phase), ix, self.idx.get("u", 0),
+                              self.idx.get("v", 0)))
+            self.memo[key] = (phases, specs)  # phases kept alive: its id stays unique
+        x = np.asarray(x, dtype=float)
+        key = ("packed", id(phases), self.h, self.method, self.rtol, id(self.atol),
+               x.tobytes(), t)
+        hit = self.memo.get(key)
+        if hit is not None and hit[0] is phases and hit[1] is self.atol:
+            packed = hit[2]
+        else:
+            dp = self.method == "dp54"
+            atol = (self.atol if self.atol is not None
+                    else self.rtol * np.maximum(np.abs(x), 1.0))
+            packed = self.integ.driver.pack(
+                x, self.p, self.e, self.h, t, EVENT_TOL, specs,
+                method=phasedriver.DP54 if dp else phasedriver.RK4,
+                rtol=self.rtol if dp else 0.0, atol=atol if dp else None)
+            self.memo[key] = (phases, self.atol, packed)  # both kept alive: their ids stay unique
+        rows, info = self.integ.driver.run_packed(*packed)
         if rows is None:
             phase = phases[int(info[0])]
             self._fail(phase, int(info[1]), float(info[2]))
@@ -458,7 +398,11 @@ def illinois(g, g0, g1, xtol):
 
 
 def _frozen(a):
-    """A read-only float copy (FastCall then copies it into its buffer only once)."""
+    """A read-only float copy (FastCall then copies it into its buffer only once); a
+    read-only float array is returned as it is."""
+    if (isinstance(a, np.ndarray) and a.dtype == float and not a.flags.writeable
+            and a.base is None):
+        return a
     a = np.array(a, dtype=float)
     a.setflags(write=False)
     return a
@@ -503,6 +447,9 @@ class RunSetup:
     n: float
     steady: bool
     notes: list
+    #: what every run of this set-up computes alike (`run_setup`: the tolerances, the driver's
+    #: phase table); not copied by dataclasses.replace, whose copy may differ
+    memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
 
 def prepare(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, conditions=None,
@@ -613,10 +560,47 @@ def simulate(ship, manoeuvre, u0=None, rps=None, rudder_rate=None, case=None, co
     With u0 and rps both given the run starts from that speed at those revolutions and
     `steady_approach` is False; with one, the other is the self-propulsion point; with neither,
     u0 is the ship's service speed. Raises UserError for bad input and ManoeuvreError (exit 2)
-    when a phase's event does not occur within its time limit.
+    when a phase's event does not occur within its time limit. A request made again reuses
+    its set-up (`_prepared`: the same ship, parameters, manoeuvre, conditions and overrides).
     """
-    return run_setup(prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions,
-                             **overrides), METHOD)
+    return run_setup(_prepared(ship, manoeuvre, u0, rps, rudder_rate, case, conditions,
+                               overrides), METHOD)
+
+
+#: how many prepared runs `simulate` keeps (`_prepared`)
+PREPARED_MAX = 128
+_PREPARED = OrderedDict()  # request key -> (the ship as given, its RunSetup), most recent last
+
+
+def _prepared(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, overrides):
+    """`prepare`'s RunSetup for a request, reused when the same request comes again (the
+    set-up is about as costly as the compiled run itself).
+
+    The key holds everything `prepare` reads: the ship object and its ParameterSet (both kept
+    alive with the entry, so that their ids are not reused; a ParameterSet is immutable, and
+    a ship given other parameters is another key), the manoeuvre, u0, rps, rudder_rate, the
+    case, the conditions and the overrides. A request that cannot be keyed (an unhashable
+    condition value) is prepared anew."""
+    ship = _resolve_ship(ship, case)
+    try:
+        cond_key = (conditions if conditions is None or isinstance(conditions, Conditions)
+                    else tuple(sorted(dict(conditions).items())))
+        key = (id(ship), id(ship.params), manoeuvre, u0, rps, rudder_rate, case, cond_key,
+               tuple(sorted(overrides.items())))
+        hash(key)
+    except TypeError:
+        return prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, **overrides)
+    hit = _PREPARED.get(key)
+    if hit is not None and hit[0] is ship and hit[1] is ship.params:
+        _PREPARED.move_to_end(key)
+        return hit[2]
+    setup = prepare(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, **overrides)
+    for a in (setup.x0, setup.u_base, setup.p, setup.e):
+        a.setflags(write=False)  # shared by every run of this request
+    _PREPARED[key] = (ship, ship.params, setup)
+    while len(_PREPARED) > PREPARED_MAX:
+        _PREPARED.popitem(last=False)
+    return setup
 
 
 def tolerances(ship, U0, x0, rtol=RTOL):
@@ -639,8 +623,11 @@ def run_setup(setup, method="rk4"):
     h = setup.h
     if method == "dp54" and integ.driver is None:
         method, h = "rk4", h / FALLBACK_REFINE
+    atol = setup.memo.get("atol")
+    if atol is None:
+        atol = setup.memo["atol"] = _frozen(tolerances(setup.ship, setup.U0, setup.x0))
     run = _Run(setup.ship, integ, setup.p, setup.e, setup.u_base, h, method=method,
-               atol=tolerances(setup.ship, setup.U0, setup.x0))
+               atol=atol, memo=setup.memo)
     run._append_row(0.0, setup.x0, "order", "")
     run.phases(setup.x0, 0.0, setup.protocol.phases)
     return finish(setup, run.frame(), run.events)

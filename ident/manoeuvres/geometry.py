@@ -24,12 +24,13 @@ A metric that the trajectory does not let us define is absent from the result, n
 NaN (a turn that never reaches 180 deg has no tactical diameter).
 """
 
-
 import numpy as np
 
 __all__ = ["Traj", "crossing_time", "value_at", "track_length", "fit_circle", "pitch_columns",
            "lateral_speed", "lateral_peak_time", "SPEED_FRACTION", "LATERAL_PEAK_EVENT"]
 
+#: rows in the first window of a crossing search (`_bracket`)
+SCAN_WINDOW = 64
 #: fraction of the final (or maximum) speed that defines time_to_speed_s
 SPEED_FRACTION = 0.95
 #: the name of the transcription's event at the largest lateral speed |v| (lateral_speed_pct)
@@ -42,13 +43,24 @@ PEAK_RISE = 1e-3
 
 # --------------------------------------------------------------------------- helpers
 
-def _bracket(t, y, level, direction=0, after=None):
+def _hits(lo, hi, direction):
+    """Where a step from lo to hi (values minus the level) crosses it in `direction`. A row
+    exactly at the level (an event row) ends the bracket that reaches it; a series that merely
+    starts at the level has not crossed it."""
+    up = (lo < 0) & (hi >= 0)
+    down = (lo > 0) & (hi <= 0)
+    return up if direction > 0 else down if direction < 0 else up | down
+
+
+def _bracket(t, y, level, direction=0, after=None, brackets=None):
     """(time, i, frac) of the first crossing of `level` by `y`, or None.
 
     Only crossings strictly after `after` count (None: anywhere in the series). The series is
     cut at `after` by inserting the interpolated value there, so a bracket that straddles
     `after` is still found. `i` and `frac` refer to the cut series and are only meaningful
-    inside this module.
+    inside this module. `brackets`, if given, is every k at which rows k, k + 1 of the whole
+    series cross (`_hits`), in order: searches of one series for one level then share a
+    single scan (`Traj.cross_col`).
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -60,32 +72,41 @@ def _bracket(t, y, level, direction=0, after=None):
         if t.size == 0 or after > t[-1]:
             return None
         if after > t[0]:
-            i0 = int(np.searchsorted(t, after, side="right"))  # the first row later than after
+            i0 = int(t.searchsorted(after, side="right"))  # the first row later than after
             head = (float(after), value_at(t, y, after))
     n = t.size - i0 + (head is not None)
     if n < 2:
         return None
 
-    def hits(lo, hi):
-        # A row exactly at the level (an event row) ends the bracket that reaches it; a series
-        # that merely starts at the level has not crossed it.
-        up = (lo < 0) & (hi >= 0)
-        down = (lo > 0) & (hi <= 0)
-        return up if direction > 0 else down if direction < 0 else up | down
-
     if head is not None:  # the bracket from the cut point to the first later row
         lo, hi = head[1] - level, float(y[i0]) - level
-        if hits(lo, hi):
+        if _hits(lo, hi, direction):
             frac = -lo / (hi - lo)
             return head[0] + frac * (float(t[i0]) - head[0]), 0, frac
-    d = y[i0:] - level
-    idx = np.flatnonzero(hits(d[:-1], d[1:]))
-    if idx.size == 0:
-        return None
-    k = int(idx[0])
-    frac = float(-d[k] / (d[k + 1] - d[k]))
-    i = i0 + k
-    return float(t[i] + frac * (t[i + 1] - t[i])), k + (head is not None), frac
+    if brackets is not None:
+        j = int(brackets.searchsorted(i0))
+        if j == brackets.size:
+            return None
+        i = int(brackets[j])
+        lo, hi = y[i] - level, y[i + 1] - level
+        frac = float(-lo / (hi - lo))
+        return float(t[i] + frac * (t[i + 1] - t[i])), i - i0 + (head is not None), frac
+    # The rows are scanned in windows growing fourfold from SCAN_WINDOW: the first crossing
+    # is mostly a few dozen rows on (the next event of a zig-zag or a turn), where a scan of
+    # the whole series would cost more than the rest of the call. Windows overlap by a row,
+    # so every bracket is tested once, in order.
+    start, width = i0, SCAN_WINDOW
+    while start < t.size - 1:
+        stop = min(t.size, start + width + 1)
+        d = y[start:stop] - level
+        idx = np.flatnonzero(_hits(d[:-1], d[1:], direction))
+        if idx.size:
+            j = int(idx[0])
+            frac = float(-d[j] / (d[j + 1] - d[j]))
+            i = start + j
+            return float(t[i] + frac * (t[i + 1] - t[i])), i - i0 + (head is not None), frac
+        start, width = stop - 1, 4 * width
+    return None
 
 
 def crossing_time(t, y, level, direction=0, after=None):
@@ -111,13 +132,15 @@ def value_at(t, y, t_star):
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
-    if t.size == 0 or not (t[0] <= t_star <= t[-1]):
+    # Python floats (.item): the same IEEE arithmetic as numpy's scalars, at a third the cost
+    if t.size == 0 or not (t.item(0) <= t_star <= t.item(-1)):
         raise ValueError(f"t_star={t_star!r} is outside the time range of the trajectory")
-    i = int(np.searchsorted(t, t_star, side="left"))
-    if t[i] == t_star:
-        return float(y[i])
-    t_lo, t_hi = t[i - 1], t[i]
-    return float(y[i - 1] + (t_star - t_lo) / (t_hi - t_lo) * (y[i] - y[i - 1]))
+    i = int(t.searchsorted(t_star, side="left"))
+    t_hi = t.item(i)
+    if t_hi == t_star:
+        return y.item(i)
+    t_lo, y_lo = t.item(i - 1), y.item(i - 1)
+    return y_lo + (t_star - t_lo) / (t_hi - t_lo) * (y.item(i) - y_lo)
 
 
 def track_length(x0, y0):
@@ -203,6 +226,7 @@ class Traj:
         self.t_start = max(float(self.t[0]), 0.0) if self.t.size else 0.0
         self._track = None
         self._cols = {}
+        self._brackets = {}  # (column, sign, level, direction) -> (series, bracket indices)
 
     def col(self, name):
         if name not in self._cols:  # pandas column access is slow; each column is read often
@@ -216,15 +240,53 @@ class Traj:
         return crossing_time(self.t, y, level, direction,
                              self.t_start if after is None else after)
 
+    def cross_col(self, name, level, direction=0, after=None, sign=1.0):
+        """`cross` of the column `name` times `sign` (+1 or -1, exact), the same time to the
+        last bit: the series' brackets of `level` are found in one scan and kept, for
+        manoeuvres that search one series for one level many times (a zig-zag's executes and
+        overshoots); each search is then `_bracket`'s arithmetic at one bracket."""
+        key = (name, sign, level, direction)
+        hit = self._brackets.get(key)
+        if hit is None:
+            y = self.col(name) if sign == 1.0 else sign * self.col(name)
+            d = y - level
+            hit = self._brackets[key] = (y, np.flatnonzero(_hits(d[:-1], d[1:], direction)))
+        t, (y, brackets) = self.t, hit
+        after = self.t_start if after is None else after
+        if t.size == 0 or after > t.item(-1):
+            return None
+        i0 = 0
+        if after > t.item(0):  # the series cut at `after`, as `_bracket` cuts it
+            i0 = int(t.searchsorted(after, side="right"))
+            if i0 == t.size:
+                return None  # only the cut point itself is left
+            lo, hi = value_at(t, y, after) - level, y.item(i0) - level
+            if _hits(lo, hi, direction):
+                frac = -lo / (hi - lo)
+                return after + frac * (t.item(i0) - after)
+        elif t.size < 2:
+            return None
+        j = int(brackets.searchsorted(i0))
+        if j == brackets.size:
+            return None
+        i = int(brackets[j])
+        lo, hi = y.item(i) - level, y.item(i + 1) - level
+        frac = -lo / (hi - lo)
+        t_i = t.item(i)
+        return t_i + frac * (t.item(i + 1) - t_i)
+
     def at(self, name, t_star):
         return value_at(self.t, self.col(name), t_star)
 
     def track_to(self, t_star):
         """Path length (m) from t = 0 to t_star."""
-        if self._track is None:
-            self._track = track_length(self.col("x0"), self.col("y0"))
-        return (value_at(self.t, self._track, t_star)
-                - value_at(self.t, self._track, self.t_start))
+        # only the rows up to the first past t_star: a cumulative sum's prefix is the sum of
+        # the prefix, to the last bit, and a zig-zag's initial turning track is an early part
+        k = min(int(self.t.searchsorted(t_star, side="right")) + 1, self.t.size)
+        if self._track is None or self._track.size < k:
+            self._track = track_length(self.col("x0")[:k], self.col("y0")[:k])
+        t = self.t[:self._track.size]
+        return value_at(t, self._track, t_star) - value_at(t, self._track, self.t_start)
 
     def reach_time(self, y, level):
         """First time y reaches `level` from below, t = 0 if it is there already."""
