@@ -195,7 +195,11 @@ def _print_fit(result, wall_s):
 
 
 def _model_error_text(d):
-    return (f"{100 * d['std']:.3g} %" if d["unit"] == "rel" else f"{d['std']:.3g} deg")
+    """The estimate and, where the record has it, the predictive std the bands use."""
+    def fmt(x):
+        return f"{100 * x:.3g} %" if d["unit"] == "rel" else f"{x:.3g} deg"
+    pred = d.get("std_predictive")
+    return fmt(d["std"]) + (f" (predictive {fmt(pred)})" if pred is not None else "")
 
 
 def _run_study(args, options, rep):

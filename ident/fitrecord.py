@@ -162,6 +162,9 @@ def _check_model_error(rec, bad):
         if not isinstance(d, dict) or not _is_number(d.get("std")) or (
                 d.get("std") is not None and not d["std"] >= 0):
             bad(f"model_error.{fam}", "must be {std: a number of at least 0 or null, unit, ...}")
+        pred = d.get("std_predictive") if isinstance(d, dict) else None
+        if not _is_number(pred) or (pred is not None and not pred >= 0):
+            bad(f"model_error.{fam}.std_predictive", "must be a number of at least 0 or null")
         if d.get("unit") not in ("rel", "deg"):
             bad(f"model_error.{fam}.unit", "must be \"rel\" or \"deg\"")
     for key, span in (rec.get("trial_range") or {}).items():

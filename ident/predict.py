@@ -149,8 +149,9 @@ class FittedModel:
 
         Returns ({quantity: band}, nominal SimulationResult). A band is a dict: value,
         std_parameters (the parameters' covariance propagated: linearised, or the spread of
-        `samples` simulated draws), std_model (the model error of the quantity's family at
-        this value; None where the family had no fitted value or the record has none), std
+        `samples` simulated draws), std_model (the predictive model error of the quantity's
+        family at this value, `model_error[family].std_predictive`; None where the family had
+        no fitted value or the record has none), std
         (their root sum of squares: the total), and with `samples` the mean, p05, p50, p95 of
         the total predictive distribution (each parameter draw's value plus a draw of the
         model error). Lists for list quantities. The nominal result's notes gain the fit's
@@ -169,7 +170,7 @@ class FittedModel:
         out, missing = {}, []
         for k, v in m0.items():
             vals = v if isinstance(v, list) else [v]
-            taus = [model_std(self.model_error, k, x) for x in vals]
+            taus = [model_std(self.model_error, k, x, predictive=True) for x in vals]
             if self.model_error and taus and taus[0] is None:
                 missing.append(k)
             sps = par[k][0]

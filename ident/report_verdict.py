@@ -199,7 +199,9 @@ def model_error_text(rec: dict, total: bool) -> str:
         if not isinstance(sd, int | float):
             parts.append(f"{fam}: none fitted")
             continue
-        value = f"{100 * sd:.3g} %" if unit == "rel" else f"{sd:.3g} {unit}"
+        pred = d.get("std_predictive")
+        value = _std_text(sd, unit) + (f", predictive {_std_text(pred, unit)}"
+                                       if isinstance(pred, int | float) else "")
         parts.append(f"{fam} {value} ({d.get('n_values')} values)")
     text = "Model error per family (fit.json model_error): " + ", ".join(parts) + ". "
     text += ("Each prediction shows its parameter band and its total band (parameters and "
@@ -209,6 +211,10 @@ def model_error_text(rec: dict, total: bool) -> str:
     if isinstance(chi2_total, int | float):
         text += f" Chi-square with the model error: {chi2_total:.4g}."
     return text
+
+
+def _std_text(sd, unit):
+    return f"{100 * sd:.3g} %" if unit == "rel" else f"{sd:.3g} {unit}"
 
 
 def has_total(data: ReportData) -> bool:

@@ -139,7 +139,7 @@ def test_zero_when_the_data_are_consistent():
     positive = 0
     for seed in range(n):
         recs, J, _ = regression(10, 2, tau=0.0, seed=100 + seed)
-        positive += estimate(recs, J)["overshoot"]["std"] > 0
+        positive += estimate(recs, J, predictive=False)["overshoot"]["std"] > 0
     assert lo <= positive <= hi, positive
     assert LR_KEEP == 2.71
 
@@ -156,7 +156,8 @@ def test_a_small_family_gets_the_shared_birge_ratio():
     assert got["stopping"]["method"] == "birge"
     assert got["stopping"]["birge_ratio"] == pytest.approx(b, rel=1e-4)
     assert got["stopping"]["std"] == pytest.approx(b * rms_rel, rel=1e-4)
-    assert got["turning"] == {"std": None, "unit": "rel", "n_values": 0, "method": "none"}
+    assert got["turning"] == {"std": None, "std_predictive": None, "unit": "rel", "n_values": 0,
+                              "method": "none"}
 
 
 def test_families_cover_the_registry_with_the_contract_names():

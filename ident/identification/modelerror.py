@@ -42,6 +42,32 @@ likelihood-ratio test of a variance at its boundary (the 50:50 mixture of chi2_0
 Self & Liang 1987, JASA 82, 605). This is the point-mass prior at zero that keeps the model
 error at zero when the data are consistent with their sigmas.
 
+That point estimate (`std`) is what the data show; it is not what a prediction should use.
+A table of 8 values that is consistent with its sigmas cannot rule out a model error of the
+size of its noise, and a band built on tau = 0 then holds only the parameters' scatter. The
+predictive band integrates over the uncertainty of each component given the data (the
+posterior predictive variance of a hierarchical model, whose variance parameter is
+integrated over rather than fixed at its mode: Gelman, Carlin, Stern & Rubin 2004, Bayesian
+Data Analysis, 2nd ed., ch. 5):
+
+    E[s_c^2 | data] = int s^2 L(s) p(s) ds / int L(s) p(s) ds,
+
+L the same criterion's likelihood exp(-obj / 2) (restricted or leave-one-out) along s_c with
+the other components at their estimates, p a half-t prior with PRIOR_NU = 3 degrees of
+freedom and scale A_c, the RMS of the component's sigma_i / base_i (its members'
+measurement sigma in the component's unit; 1 for the Birge ratio): the weakly informative
+half-t of Gelman (2006, Bayesian Analysis 1, 515: the folded-t family, the half-Cauchy its
+nu = 1 member, for a hierarchical scale with few groups), which makes a model error
+larger than the noise possible without forcing it. nu = 3 is the heaviest-tailed Student-t
+whose second moment is finite (A^2 nu / (nu - 2) = 3 A^2), so that E[s^2] exists for any
+likelihood, the flat one included; the heavy tail leaves a model error the data determine
+(the likelihood peaked well away from A) close to its estimate. The integral is by the
+midpoint rule over s = A tan(phi), phi uniform on [0, pi/2) (the integrand is smooth in phi
+up to its end), with nodes dense around a positive estimate, where the likelihood peaks.
+sqrt(E[s_c^2]) is `std_predictive`; predictions, the sandwich covariance (`covariance_total`,
+linear in tau^2, so that its expectation is the sandwich at E[tau^2]) and the bands use it.
+It is positive even when `std` is zero, and the data decide how far above zero.
+
 The fit's parameter values are those of the measurement-sigma fit; only their covariance
 under the estimated errors changes: the sandwich A^-1 (J_d^T W J_d + w I) A^-1, A = J_d^T J_d +
 w I, W = diag(sigma_total^2 / sigma^2) in the whitened space (Huber 1967; White 1980,
@@ -76,6 +102,10 @@ LR_KEEP = 2.71
 LOO_MIN_TRIALS = 3
 #: floor of |fitted| for a relative model error (a value of zero has none)
 _TINY = 1e-9
+#: degrees of freedom of the half-t prior of the predictive model error (module docstring)
+PRIOR_NU = 3
+#: quadrature nodes of the predictive integral: over the half line, and around the estimate
+_NODES_TAN, _NODES_PEAK = 120, 41
 
 
 def family_of(quantity: str) -> str:
@@ -96,13 +126,16 @@ def scale_of(family: str, value: float) -> float:
     return max(abs(value), _TINY) if unit_of(family) == "rel" else 1.0
 
 
-def model_std(model_error: Mapping | None, quantity: str, value: float) -> float | None:
+def model_std(model_error: Mapping | None, quantity: str, value: float,
+              predictive: bool = False) -> float | None:
     """The model-error std of a predicted value (the quantity's unit); None when the fit has
-    no model-error record or the quantity's family had no fitted value."""
+    no model-error record or the quantity's family had no fitted value. predictive: the
+    family's `std_predictive` (module docstring; `std` for a record made before it), the
+    std of a prediction; else its point estimate `std`, that of the fit's residuals."""
     if not model_error:
         return None
     fam = model_error.get(family_of(quantity)) or {}
-    std = fam.get("std")
+    std = fam.get("std_predictive", fam.get("std")) if predictive else fam.get("std")
     if std is None:
         return None
     return float(std) * scale_of(family_of(quantity), value)
@@ -145,7 +178,8 @@ def _neg2_loo(tau2, sigma2, e, X, Jp, rp, groups):
 
 def estimate(residuals: Sequence[Mapping], jacobian: np.ndarray | None = None,
              prior_jacobian: np.ndarray | None = None,
-             prior_residuals: np.ndarray | None = None, method: str | None = None) -> dict:
+             prior_residuals: np.ndarray | None = None, method: str | None = None,
+             predictive: bool = True) -> dict:
     """The model error of a fit (module docstring): fit.json's `model_error` record.
 
     Parameters
@@ -159,14 +193,19 @@ def estimate(residuals: Sequence[Mapping], jacobian: np.ndarray | None = None,
     prior_jacobian, prior_residuals : ndarray, optional
         The whitened prior rows at the fit (sqrt(w) z and any approach-speed priors) and their
         Jacobian with respect to the same z (default: none, a flat prior: REML).
+    method : str, optional
+        "loo" or "reml" (default: by the number of trials, LOO_MIN_TRIALS).
+    predictive : bool
+        Compute std_predictive (False: null, for a study of the point estimate alone).
 
     Returns
     -------
     dict
-        {family: {std, unit, n_values, method}} for every family of FAMILIES; std in the
-        family's unit ("rel": a fraction of the value, "deg": degrees), None where the
-        family has no fitted value; method "reml" (own scale), "birge" (shared ratio),
-        "none" (no fitted value).
+        {family: {std, std_predictive, unit, n_values, method}} for every family of
+        FAMILIES; std (the estimate) and std_predictive (sqrt E[s^2 | data], module
+        docstring) in the family's unit ("rel": a fraction of the value, "deg": degrees),
+        None where the family has no fitted value; method "loo" or "reml" (own scale),
+        "birge" (shared ratio), "none" (no fitted value).
     """
     n = len(residuals)
     fams = [family_of(r["quantity"]) for r in residuals]
@@ -227,19 +266,30 @@ def estimate(residuals: Sequence[Mapping], jacobian: np.ndarray | None = None,
             break
         zeroed.add(weakest[1])
         s = weakest[2]
+    pred = np.full(len(comps), np.nan)
+    for k in range(len(comps) if predictive else 0):
+        m = member[k] > 0
+        prior_scale = float(np.sqrt(np.mean((sigma[m] / base[m]) ** 2)))
+
+        def along(x, k=k):
+            return obj(np.where(np.arange(len(comps)) == k, x, s))
+
+        pred[k] = math.sqrt(posterior_mean_square(along, prior_scale, float(s[k])))
     out = {}
     for f in FAMILIES:
         rec = {"unit": unit_of(f), "n_values": counts[f]}
         if counts[f] == 0:
-            rec.update(std=None, method="none")
+            rec.update(std=None, std_predictive=None, method="none")
         elif f in own:
-            rec.update(std=float(s[comps.index(f)]), method=method)
+            k = comps.index(f)
+            rec.update(std=float(s[k]), std_predictive=_number(pred[k]), method=method)
         else:
-            b = float(s[comps.index("_birge")])
+            k = comps.index("_birge")
             idx = [i for i in range(n) if fams[i] == f]
-            rel = sigma[idx] / scale[idx]
-            rec.update(std=b * float(np.sqrt(np.mean(rel ** 2))), method="birge",
-                       birge_ratio=b)
+            rms = float(np.sqrt(np.mean((sigma[idx] / scale[idx]) ** 2)))
+            rec.update(std=float(s[k]) * rms, std_predictive=_number(pred[k] * rms),
+                       method="birge", birge_ratio=float(s[k]),
+                       birge_ratio_predictive=_number(pred[k]))
         out[f] = rec
     return out
 
@@ -270,11 +320,55 @@ def _maximise(obj, comps, member, e, base, sigma, fixed_zero=(), start=None):
     return best
 
 
-def total_sigmas(residuals: Sequence[Mapping], model_error: Mapping) -> np.ndarray:
-    """sqrt(sigma_i^2 + tau_i^2) of each residual record (its quantity's unit)."""
+def _number(x):
+    return float(x) if math.isfinite(x) else None
+
+
+def posterior_mean_square(neg2_loglik, prior_scale: float, estimate: float = 0.0,
+                          nu: float = PRIOR_NU) -> float:
+    """E[s^2 | data] of a model-error scale s >= 0 (module docstring): the likelihood
+    exp(-neg2_loglik(s) / 2) times the half-t prior (1 + (s / A)^2 / nu)^(-(nu + 1) / 2),
+    A = prior_scale, by the midpoint rule (_quadrature). s and A in one unit, the result
+    in its square."""
+    A = float(prior_scale)
+    if not A > 0:
+        return float(estimate) ** 2
+    x, w = _quadrature(A, float(estimate))
+    log_post = np.array([-0.5 * neg2_loglik(v) for v in x])
+    log_post += -0.5 * (nu + 1) * np.log1p((x / A) ** 2 / nu)
+    w = w * np.exp(log_post - np.max(log_post))
+    return float(np.sum(w * x ** 2) / np.sum(w))
+
+
+def _quadrature(A, estimate):
+    """Midpoint nodes and weights over s in [0, inf): with estimate = 0 the map s = A tan(phi),
+    phi on [0, pi/2), on which a half-t prior times a bounded likelihood (s^2 included) is
+    smooth up to the end; with an estimate, [0, e/2] and e [1/2, 3/2] (the likelihood's peak,
+    however narrow it is, _NODES_PEAK nodes) linear and beyond it s = 3e/2 + max(A, e)
+    tan(phi)."""
+    def mid(lo, hi, n):
+        h = (hi - lo) / n
+        return lo + h * (np.arange(n) + 0.5), np.full(n, h)
+
+    def tail(start, c, n):
+        phi, h = mid(0.0, 0.5 * math.pi, n)
+        return start + c * np.tan(phi), h * c / np.cos(phi) ** 2
+
+    if not estimate > 0:
+        return tail(0.0, A, _NODES_TAN)
+    parts = [mid(0.0, 0.5 * estimate, _NODES_PEAK // 2),
+             mid(0.5 * estimate, 1.5 * estimate, _NODES_PEAK),
+             tail(1.5 * estimate, max(A, estimate), _NODES_TAN)]
+    return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+
+
+def total_sigmas(residuals: Sequence[Mapping], model_error: Mapping,
+                 predictive: bool = False) -> np.ndarray:
+    """sqrt(sigma_i^2 + tau_i^2) of each residual record (its quantity's unit); tau the
+    point estimate, or with predictive the predictive one (model_std)."""
     out = []
     for r in residuals:
-        tau = model_std(model_error, r["quantity"], float(r["fitted"])) or 0.0
+        tau = model_std(model_error, r["quantity"], float(r["fitted"]), predictive) or 0.0
         out.append(math.hypot(float(r["sigma"]), tau))
     return np.array(out)
 
@@ -314,8 +408,9 @@ def of_fit(residuals: Sequence[Mapping], jacobian_data, jacobian_prior, residual
     Returns
     -------
     (dict, ndarray, float)
-        fit.json's `model_error`, `covariance_total` (the sandwich in the parameters' units;
-        rows and columns of parameters held on a bound zero) and `chi2_total`.
+        fit.json's `model_error`, `covariance_total` (the sandwich in the parameters' units
+        at the predictive model error; rows and columns of parameters held on a bound zero)
+        and `chi2_total` (with the point estimate: the fit's residuals).
     """
     p = len(std)
     n = len(residuals)
@@ -328,6 +423,6 @@ def of_fit(residuals: Sequence[Mapping], jacobian_data, jacobian_prior, residual
     chi2_total = float(np.sum((e / total) ** 2)) if n else 0.0
     C_z = np.zeros((p, p))
     if Jd.shape[1]:
-        C_keep = sandwich(Jd, Jp, (total / sigma) ** 2)
+        C_keep = sandwich(Jd, Jp, (total_sigmas(residuals, rec, predictive=True) / sigma) ** 2)
         C_z[np.ix_(list(keep), list(keep))] = C_keep
     return rec, np.outer(std, std) * C_z, chi2_total
