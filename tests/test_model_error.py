@@ -184,6 +184,102 @@ def test_sandwich_covariance():
                                3.0 * np.linalg.inv(J.T @ J), rtol=1e-10)
 
 
+# -- the predictive model error (std_predictive) -----------------------------------------------
+@pytest.mark.parametrize("nu", [3, 5])
+def test_predictive_flat_likelihood_gives_the_prior_moment(nu):
+    """A likelihood that does not depend on s leaves the half-t prior: E[s^2] = A^2 nu /
+    (nu - 2), 3 A^2 at the default nu = 3 (the quadrature reaches the whole half line)."""
+    A = 0.7
+    got = modelerror.posterior_mean_square(lambda s: 0.0, A, nu=nu)
+    assert got == pytest.approx(A ** 2 * nu / (nu - 2), rel=1e-3)
+    assert modelerror.PRIOR_NU == 3
+
+
+def test_predictive_sharply_peaked_likelihood_gives_its_peak():
+    """A Gaussian likelihood of s with mean 2 and width 0.02 (1 %) outweighs the prior
+    (A = 0.7): E[s^2] = 4 + 0.02^2 to the prior's pull over the peak (below 1e-3); a peak
+    the quadrature missed would give the prior's 3 A^2 = 1.47 instead."""
+    peak, width = 2.0, 0.02
+    got = modelerror.posterior_mean_square(lambda s: ((s - peak) / width) ** 2, 0.7, peak)
+    assert got == pytest.approx(peak ** 2 + width ** 2, rel=1e-3)
+
+
+def test_predictive_of_consistent_data_is_positive_and_below_the_noise():
+    """Three turning values with zero residuals, nothing fitted: the estimate stays 0, while
+    the predictive std is sqrt(E[s^2]) with the likelihood prod (sigma_i^2 + s^2 f_i^2)^(-1/2)
+    and the half-t(3) prior of scale A = RMS(sigma_i / f_i), here by scipy's quad: positive
+    and below A, the noise a table of 3 values cannot rule out."""
+    from scipy.integrate import quad
+
+    fitted = np.array([100.0, 200.0, 300.0])
+    sigma = np.array([5.0, 5.0, 5.0])
+    got = estimate(records("advance_m", fitted, fitted, sigma))["turning"]
+    A = math.sqrt(np.mean((sigma / fitted) ** 2))
+
+    def post(s, k):
+        like = np.prod((sigma ** 2 + (s * fitted) ** 2) ** -0.5)
+        return s ** k * like * (1 + (s / A) ** 2 / 3) ** -2
+
+    want = quad(post, 0, np.inf, args=(2,))[0] / quad(post, 0, np.inf, args=(0,))[0]
+    assert got["std"] == 0.0
+    assert got["std_predictive"] == pytest.approx(math.sqrt(want), rel=1e-3)
+    assert 0 < got["std_predictive"] < A
+    # half-sigma residuals of a fitted line (leave-one-out): 0 and in (0, sigma)
+    recs, J, _ = regression(10, 2, tau=0.0, seed=1)
+    half = [dict(r, measured=r["fitted"] + 0.5 * (-1) ** k) for k, r in enumerate(recs)]
+    os_ = estimate(half, J)["overshoot"]
+    assert os_["std"] == 0.0 and 0 < os_["std_predictive"] < 1.0
+
+
+def test_predictive_follows_a_model_error_the_data_determine():
+    """40 values with a model error 3 times the noise: the likelihood is narrow (relative
+    width about 1 / sqrt(2 n) = 11 %) and the prior (A = 1) flat over it, so the predictive std
+    is the estimate to 5 %. Two stopping values on their fitted values (a Birge family):
+    the ratio b is 0, its predictive value in (0, 1) (a table of two cannot rule out a
+    model error of the noise's size), and the family's std_predictive is it times the RMS
+    of sigma_i / |fitted_i|, as std is b's."""
+    recs, J, _ = regression(40, 2, tau=3.0, seed=7)
+    got = estimate(recs, J, method="reml")["overshoot"]
+    assert got["std"] > 2
+    assert got["std_predictive"] == pytest.approx(got["std"], rel=0.05)
+    two = records("track_reach_m", [1000.0, 1200.0], [1000.0, 1200.0], [10.0, 10.0])
+    st = estimate(two)["stopping"]
+    rms_rel = math.sqrt(np.mean([(10 / 1000) ** 2, (10 / 1200) ** 2]))
+    assert st["std"] == 0.0 and st["birge_ratio"] == 0.0
+    assert st["std_predictive"] == pytest.approx(st["birge_ratio_predictive"] * rms_rel,
+                                                 rel=1e-12)
+    assert 0 < st["birge_ratio_predictive"] < 1
+
+
+def test_covariance_total_uses_the_predictive_model_error():
+    """of_fit's covariance_total is the sandwich at the predictive tau (its expectation over
+    s, the sandwich being linear in tau^2), while chi2_total is the point estimate's: with
+    consistent data chi2_total = chi2 and covariance_total above the measurement one."""
+    recs, J, _ = regression(10, 2, tau=0.0, seed=1)
+    half = [dict(r, measured=r["fitted"] + 0.5 * (-1) ** k) for k, r in enumerate(recs)]
+    me, C, chi2_total = modelerror.of_fit(half, J, None, None, [0, 1], np.ones(2))
+    assert me["overshoot"]["std"] == 0.0
+    assert chi2_total == pytest.approx(10 * 0.25)
+    ratio2 = np.full(10, 1.0 + me["overshoot"]["std_predictive"] ** 2)
+    np.testing.assert_allclose(C, modelerror.sandwich(J, None, ratio2), rtol=1e-10)
+    assert np.all(np.diag(C) > np.diag(np.linalg.inv(J.T @ J)))
+
+
+def test_acceptance_ignores_the_predictive_model_error():
+    """The acceptance is the measurement sigma's: the same record judged with and without
+    its model error (std 0, std_predictive 1.3 sigma, or a large one of each) gets the same
+    verdict, a pass for residuals of half a sigma and a miss for 4 sigma."""
+    for z, met in ((0.5, True), (4.0, False)):
+        res = [{"trial": f"t{k}", "quantity": "overshoot_deg", "index": 1, "measured": z,
+                "fitted": 0.0, "sigma": 1.0, "z": z * (-1) ** k} for k in range(10)]
+        base = {"chi2": 10 * z * z, "dof_effective": 8.0, "residuals": res}
+        for std, pred in ((0.0, 1.3), (5.0, 5.0)):
+            me = {"overshoot": {"std": std, "std_predictive": pred, "unit": "deg",
+                                "n_values": 10, "method": "loo"}}
+            assert acceptance.judge({**base, "model_error": me}) == acceptance.judge(base)
+        assert acceptance.judge(base)["met"] is met
+
+
 # -- the acceptance: measurement sigma alone ----------------------------------------------------
 def test_a_model_error_never_turns_a_miss_into_a_pass():
     """A record whose residuals miss the acceptance (chi2/dof 16, |z| 4) misses it whatever its
@@ -288,6 +384,19 @@ def test_prediction_has_both_bands(linear_ship):
     assert out["advance_m"]["std_model"] is None
     assert out["advance_m"]["std"] == pytest.approx(math.sqrt(G_ADV @ C @ G_ADV), rel=1e-6)
     assert any("no model error" in n for n in nominal.notes)
+
+
+def test_bands_use_the_predictive_model_error(linear_ship):
+    """std_model is the family's std_predictive (0.02 of the advance where the point estimate
+    is 0); a record made before it (std alone) gives std."""
+    C = np.diag([0.002 ** 2, 0.01 ** 2])
+    me = {**ME, "turning": {**ME["turning"], "std": 0.0, "std_predictive": 0.02}}
+    adv = FittedModel(band_record(C, C, me)).bands("turn:35")[0]["advance_m"]
+    sp = math.sqrt(G_ADV @ C @ G_ADV)
+    assert adv["std_model"] == pytest.approx(0.02 * adv["value"], rel=1e-12)
+    assert adv["std"] == pytest.approx(math.hypot(sp, 0.02 * adv["value"]), rel=1e-6)
+    old = FittedModel(band_record(C, C, ME)).bands("turn:35")[0]["advance_m"]
+    assert old["std_model"] == pytest.approx(0.05 * old["value"], rel=1e-12)
 
 
 def test_sampled_percentiles_are_of_the_total_distribution(linear_ship):
