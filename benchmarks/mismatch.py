@@ -13,10 +13,12 @@ over 20 noise seeds.
 
     python benchmarks/mismatch.py [--seeds 20] [--c-d 0] [--wake older|mmg] [--json]
 
-Prints, per free set, the fits' chi-square per dof and acceptance, their model error, the
-coverage at 1 and 2 sigma of the parameter-only band (std_parameters) and of the total band
-(std, with the model error), and per quantity the mean total sigma against the RMS
-prediction error.
+Prints, per free set, the fits' chi-square per dof and acceptance, their model error (the
+point estimate and the predictive one the bands use), the coverage at 1 and 2 sigma of the
+parameter-only band (std_parameters) and of the total band (std, with the model error), per
+quantity the mean total sigma against the RMS prediction error, and where the total band
+misses: per held-out manoeuvre, and in the fits whose residuals show no model error against
+the others.
 """
 
 import argparse
@@ -159,6 +161,9 @@ def run(seeds, c_d=C_CROSSFLOW, wake=True, free_sets=None, quiet=True):
                          "met": rec["acceptance"]["met"],
                          "model_error": {f: d["std"] for f, d in rec["model_error"].items()
                                          if d["std"] is not None},
+                         "model_error_predictive": {
+                             f: d["std_predictive"] for f, d in rec["model_error"].items()
+                             if d.get("std_predictive") is not None},
                          "wall_s": time.perf_counter() - t0})
             if not quiet:
                 f = fits[-1]
@@ -209,11 +214,33 @@ def summarise(fits, rows, label):
         fam[q]["width_ratio"] = fam[q]["mean_std"] / fam[q]["rms_error"]
     out["per_quantity"] = fam
     out["width_ratio_max"] = max(d["width_ratio"] for d in fam.values())
-    me = {}
-    for f in fs:
-        for k, v in f["model_error"].items():
-            me.setdefault(k, []).append(v)
-    out["model_error_median"] = {k: statistics.median(v) for k, v in me.items()}
+    for key in ("model_error", "model_error_predictive"):
+        me = {}
+        for f in fs:
+            for k, v in f[key].items():
+                me.setdefault(k, []).append(v)
+        out[key + "_median"] = {k: statistics.median(v) for k, v in me.items()}
+    out["misses"] = misses(fs, rs)
+    return out
+
+
+def misses(fits, rows):
+    """Where the total band misses (the truth beyond 2 sigma): its coverage within 2 sigma per
+    held-out manoeuvre, and split by whether the fit's point estimate of the model error is
+    zero in every family (the residuals show none) or not."""
+    def within(rs):
+        return float(np.mean([abs(r["predicted"] - r["truth"]) <= 2 * r["std"] for r in rs]))
+
+    zero = {f["seed"] for f in fits if not any(f["model_error"].values())}
+    out = {"by_manoeuvre": {s: within([r for r in rows if r["spec"] == s]) for s in HELD_OUT
+                            if any(r["spec"] == s for r in rows)}}
+    for label, sel in (("point_model_error_zero", True), ("point_model_error_positive", False)):
+        rs = [r for r in rows if (r["seed"] in zero) == sel]
+        out[label] = {"fits": len({r["seed"] for r in rs}), "values": len(rs),
+                      "within_2sigma": within(rs) if rs else None,
+                      "by_quantity": {q: within([r for r in rs if r["quantity"] == q])
+                                      for q in QUANTITIES if any(r["quantity"] == q
+                                                                 for r in rs)}}
     return out
 
 
@@ -253,7 +280,9 @@ def main(argv=None):
         print(f"free set {label} ({', '.join(sets[label])}): {s['fits']} fits "
               f"({s['failed_fits']} failed), median chi2/dof {s['chi2_per_dof_median']:.2f}, "
               f"acceptance met in {s['acceptance_met']} of {s['fits']}; model error (median) "
-              + ", ".join(f"{k} {v:.3g}" for k, v in s["model_error_median"].items()))
+              + ", ".join(f"{k} {v:.3g}" for k, v in s["model_error_median"].items())
+              + "; predictive (median) "
+              + ", ".join(f"{k} {v:.3g}" for k, v in s["model_error_predictive_median"].items()))
         for band in ("parameters", "total"):
             c = s[band]
             print(f"  {band:10s} band: {100 * c['within_1sigma']:5.1f} % within 1 sigma, "
@@ -262,6 +291,16 @@ def main(argv=None):
             print(f"  {q:22s} RMS error {d['rms_error']:.3g}, mean total sigma "
                   f"{d['mean_std']:.3g} (ratio {d['width_ratio']:.2f}), mean parameter sigma "
                   f"{d['mean_std_parameters']:.3g}")
+        m = s["misses"]
+        print("  total band within 2 sigma per held-out manoeuvre: "
+              + ", ".join(f"{k} {100 * v:.0f} %" for k, v in m["by_manoeuvre"].items()))
+        for key, what in (("point_model_error_zero", "no model error in the residuals"),
+                          ("point_model_error_positive", "a model error in the residuals")):
+            d = m[key]
+            if d["values"]:
+                print(f"  fits with {what} ({d['fits']}): {100 * d['within_2sigma']:.1f} % "
+                      "within 2 sigma; " + ", ".join(f"{q} {100 * v:.0f} %"
+                                                     for q, v in d["by_quantity"].items()))
     return 0
 
 
