@@ -87,9 +87,33 @@ MUTATIONS = [
     ("26", "no extrapolation note for the steering angle", "ident/predict.py",
      "not (span[0] - 1e-6 <= abs(delta) <= span[1] + 1e-6)",
      "not (span[0] - 1e-6 <= abs(delta) <= 10 * span[1] + 1e-6)"),
+    # the predictive model error (std_predictive)
+    ("27", "predictive model error = the point estimate (no integral)", ID + "modelerror.py",
+     "pred[k] = math.sqrt(posterior_mean_square(along, prior_scale, float(s[k])))",
+     "pred[k] = float(s[k])"),
+    ("28", "half-normal prior instead of the half-t", ID + "modelerror.py",
+     "log_post += -0.5 * (nu + 1) * np.log1p((x / A) ** 2 / nu)",
+     "log_post += -0.5 * (x / A) ** 2"),
+    ("29", "prior scale 1, not the family's measurement sigma", ID + "modelerror.py",
+     "prior_scale = float(np.sqrt(np.mean((sigma[m] / base[m]) ** 2)))", "prior_scale = 1.0"),
+    ("30", "square of the posterior mean of s, not the mean of s^2", ID + "modelerror.py",
+     "return float(np.sum(w * x ** 2) / np.sum(w))",
+     "return float((np.sum(w * x) / np.sum(w)) ** 2)"),
+    ("31", "quadrature without the nodes at the likelihood's peak", ID + "modelerror.py",
+     "    if not estimate > 0:\n        return tail(", "    if True:\n        return tail("),
+    ("32", "likelihood left out of the predictive integral", ID + "modelerror.py",
+     "log_post = np.array([-0.5 * neg2_loglik(v) for v in x])", "log_post = 0.0 * x"),
+    ("33", "bands with the point estimate, not the predictive one", "ident/predict.py",
+     "model_std(self.model_error, k, x, predictive=True)", "model_std(self.model_error, k, x)"),
+    ("34", "covariance_total at the point estimate", ID + "modelerror.py",
+     "(total_sigmas(residuals, rec, predictive=True) / sigma) ** 2", "(total / sigma) ** 2"),
+    ("35", "model_std ignores std_predictive", ID + "modelerror.py",
+     'fam.get("std_predictive", fam.get("std")) if predictive else', "fam.get(\"std\") if 1 else"),
+    ("36", "Birge predictive std not scaled to the family's unit", ID + "modelerror.py",
+     "std_predictive=_number(pred[k] * rms)", "std_predictive=_number(pred[k])"),
 ]
 #: the mutations of issue 15's new code run this test file instead of test_statistics.py
-NEW_TESTS = {str(k) for k in range(12, 27)}
+NEW_TESTS = {str(k) for k in range(12, 37)}
 
 
 def main(ids):
