@@ -26,7 +26,7 @@ from .trials import TrialSet
 #: The keywords `fit` accepts besides free, kinds and prior_weight.
 FIT_OPTIONS = ("only", "exclude", "case", "start", "quiet", "convex_start", "ship", "forward",
                "method", "starts", "seed", "solver", "gauss_newton", "ipopt", "least_squares",
-               "polish")
+               "polish", "cluster")
 
 
 def load_ship(name_or_file: str | Path, case: int | None = None) -> Ship:
@@ -145,8 +145,9 @@ def fit(trialset: str | Path | TrialSet, free: Sequence[str] | None = None,
         simulation), ``method`` ("shooting" or "forward"), ``starts`` and ``seed`` (several
         starts from the priors, the best kept), ``solver`` ("gauss_newton" or "ipopt"),
         ``gauss_newton`` / ``ipopt`` / ``least_squares`` / ``polish`` (the solvers' option
-        dataclasses, shipident.identification.solvers). An unknown keyword is a UserError
-        naming it.
+        dataclasses, shipident.identification.solvers), ``cluster`` (a
+        shipident.parallel.Cluster on which the starts run, one task each; default this
+        process). An unknown keyword is a UserError naming it.
 
     Returns
     -------

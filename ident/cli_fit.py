@@ -62,7 +62,7 @@ def register(sub, parser_class):
     p.add_argument("--strict", action="store_true",
                    help="exit 4 when the fit misses an acceptance target")
     p.add_argument("--out", metavar="DIR", help="write DIR/fit.json (and the report)")
-    add_scale_options(p, parallel=False)
+    add_scale_options(p)  # --workers/--scheduler: where the starts of --starts N run
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_fit)
 
@@ -109,9 +109,9 @@ def cmd_fit(args):
     if args.out:  # before any work: DIR may be created, its parents must exist
         check_output_dir(args.out, "--out")
     options = fit_options(args)
-    with reporting("fit", quiet=args.quiet) as rep:
+    with reporting("fit", quiet=args.quiet) as rep, _starts_cluster(args) as cluster:
         try:
-            result = fit(args.trialset, quiet=False, **options)
+            result = fit(args.trialset, quiet=False, cluster=cluster, **options)
         except SolveError as exc:
             if args.out:
                 _write_failure(args, exc)
@@ -143,6 +143,17 @@ def cmd_fit(args):
         raise AcceptanceError("--strict: the fit missed its acceptance: " + "; ".join(
             m["text"] for m in result.acceptance["missed"]))
     return 0
+
+
+def _starts_cluster(args):
+    """Where the fit's starts run: the cluster of --workers/--scheduler (a local one of a
+    worker per core by default), or this process for a single start or a single local
+    worker (the same result, without a cluster's start-up)."""
+    from .parallel import Cluster, default_workers
+
+    if args.starts == 1 or (not args.scheduler and (args.workers or default_workers()) == 1):
+        return Cluster()
+    return cluster_from_args(args)
 
 
 def _write_failure(args, exc):

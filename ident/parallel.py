@@ -146,6 +146,12 @@ class Cluster:
         return False
 
     @property
+    def remote(self) -> bool:
+        """Whether the tasks run in worker processes (a local cluster or a scheduler's), not
+        in this process."""
+        return self.requested is not None or self.address is not None
+
+    @property
     def workers(self) -> int:
         """Worker processes (1 for this process)."""
         if self.client is None:

@@ -125,5 +125,9 @@ def analyse(nlp: ShootingNLP, w: np.ndarray) -> Analysis:
                       else ([], []))
     ident = {"singular_values": svals, "threshold": IDENT_THRESHOLD,
              "units": "data sigma per prior std", "unidentifiable": unident}
+    # the Jacobians as fresh C-ordered arrays: the model error's BLAS products of a view
+    # differ in the last bits from those of the same numbers received from a worker (which
+    # arrive C-ordered), and a fit's record must not depend on where its start ran
     return Analysis(theta, at_bound, C, corr, std, r, float(np.sum(r[:nd] ** 2)),
-                    float(nd - hat_trace), ident, Jd, J[nd:], list(keep))
+                    float(nd - hat_trace), ident, np.ascontiguousarray(Jd),
+                    np.ascontiguousarray(J[nd:]), list(keep))

@@ -6,10 +6,13 @@ keep the best, analyse it and return a `FitResult`."""
 from __future__ import annotations
 
 import functools
+import hashlib
 import math
 import os
+import pickle
 import time
 from collections.abc import Collection, Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -17,9 +20,9 @@ from .. import progress
 from ..errors import ManoeuvreError, SolveError, UserError
 from ..models.ship import Ship
 from ..outputs import new_fit_id
+from ..parallel import Cluster, worker_cache
 from ..ships import check_ship, ship_for
 from ..trials import TrialSet, load_trialset
-from .analysis import analyse
 from .data import fit_selection, forward_ids
 from .modelerror import model_std
 from .modelerror import of_fit as model_error_of
@@ -61,7 +64,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         starts: int = 1, seed: int | None = None, solver: str = "gauss_newton",
         gauss_newton: GaussNewtonOptions | None = None, ipopt: IpoptOptions | None = None,
         least_squares: LeastSquaresOptions | None = None,
-        polish: PolishOptions | None = None) -> FitResult:
+        polish: PolishOptions | None = None, cluster: Cluster | None = None) -> FitResult:
     """Fit free model parameters to a trial set by MAP multiple shooting.
 
     Parameters
@@ -105,6 +108,10 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         on the full NLP followed by the polish (kept for comparison).
     gauss_newton, ipopt, least_squares, polish : options, optional
         The solvers' options (default each solver module's DEFAULTS).
+    cluster : shipident.parallel.Cluster, optional
+        Where the starts run when there are several: one task each, the result the same
+        whatever the number of workers (default, and with `ship` given: in this process, in
+        turn). The workers set the fit up again from these arguments.
 
     Returns
     -------
@@ -121,6 +128,73 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         best start).
     """
     progress.current().stage("setup (data, ship, priors, convex start)")
+    if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
+        raise UserError(f"--starts: {starts!r} must be a whole number of at least 1")
+    options = {"gauss_newton": (gauss_newton or gn_solver.DEFAULTS).validate(),
+               "ipopt": (ipopt or ipopt_solver.DEFAULTS).validate(),
+               "least_squares": (least_squares or lsq_solver.DEFAULTS).validate(),
+               "polish": (polish or polish_solver.DEFAULTS).validate()}
+    spec = {"trialset": trialset, "free": free, "prior_weight": prior_weight, "only": only,
+            "exclude": exclude, "case": case, "kinds": kinds, "convex_start": convex_start,
+            "forward": forward, "method": method, "solver": solver, "options": options}
+    setup = _setup(**spec, ship=ship, quiet=quiet)
+    job, space = setup.job, setup.job.space
+    progress.current().stage("solve")
+    z_starts = draw_starts(space, starts, seed, space.z_of(start or {}))
+    if starts > 1 and cluster is not None and cluster.remote and ship is None:
+        outcomes = _on_cluster(cluster, spec, setup.ts, z_starts)
+    else:
+        outcomes = []
+        for k, z0 in enumerate(z_starts):
+            if starts > 1:
+                progress.current().update(f"start {k + 1} of {starts}", k, starts)
+            outcomes.append(one_start(job, k, z0))
+            if k == 0:
+                _check_first(outcomes[0])
+    _check_first(outcomes[0])
+    kept = best(outcomes)
+    if kept.report is None or not kept.converged:
+        err = kept.error or SolveError("no start converged")
+        if starts > 1:
+            n_ok = sum(o.converged for o in outcomes)
+            err = SolveError(f"{err} (the best of {starts} starts; {n_ok} converged)")
+            err.solver = getattr(kept.error, "solver", {})
+        raise err
+    notes = list(setup.notes)
+    fwd = [t.id for t in job.trials if t.id in job.forward]
+    if fwd:
+        notes.append("fitted by forward simulation (single shooting, central differences): "
+                     + ", ".join(fwd))
+    if kept.start_info:
+        info = kept.start_info
+        notes.append(f"convex start: objective {info['objective_before']:.6g} -> "
+                     f"{info['objective_after']:.6g} (bounded Gauss-Newton step by cvxpy)")
+    notes += kept.report.notes
+    records = [o.record(o is kept) for o in outcomes] if starts > 1 else []
+    if starts > 1:
+        notes.append(f"{starts} starts (seed {seed}): {sum(o.success for o in outcomes)} "
+                     f"succeeded; kept the best, objective {kept.objective:.8g}")
+    progress.current().stage("covariance and model error")
+    res = _result(setup, kept, notes)
+    res.starts = records
+    return res
+
+
+@dataclass
+class _Setup:
+    """What a fit's starts share, and what its result needs besides them."""
+
+    ts: TrialSet
+    case: int | None
+    priors: dict
+    notes: list
+    job: StartJob
+
+
+def _setup(trialset, free, prior_weight, only, exclude, case, kinds, convex_start, forward,
+           method, solver, options, ship=None, quiet=True) -> _Setup:
+    """The input checked and the problem set up (`fit`'s parameters); a worker of a cluster
+    repeats it from the same arguments (`_start_task`)."""
     ts = trialset if isinstance(trialset, TrialSet) else load_trialset(trialset)
     if ship is None:
         check_ship(ts)  # before any work: the file's ship: names a built-in ship
@@ -137,12 +211,6 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         raise UserError(f"--method: {method!r} is not one of {', '.join(METHODS)}")
     if solver not in SOLVERS:
         raise UserError(f"solver {solver!r} is not one of {', '.join(SOLVERS)}")
-    if isinstance(starts, bool) or not isinstance(starts, int) or starts < 1:
-        raise UserError(f"--starts: {starts!r} must be a whole number of at least 1")
-    options = {"gauss_newton": (gauss_newton or gn_solver.DEFAULTS).validate(),
-               "ipopt": (ipopt or ipopt_solver.DEFAULTS).validate(),
-               "least_squares": (least_squares or lsq_solver.DEFAULTS).validate(),
-               "polish": (polish or polish_solver.DEFAULTS).validate()}
     trials, data, skipped = fit_selection(
         ts, case, only, exclude, kinds,
         [t.id for t in ts.trials] if method == "forward" else forward)
@@ -162,71 +230,73 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
         convex_start = method == "forward"
     job = StartJob(ship, trials, forward, space, data, prior_weight, approach, method, solver,
                    options, convex_start, quiet)
-    progress.current().stage("solve")
-    z_starts = draw_starts(space, starts, seed, space.z_of(start or {}))
-    outcomes = []
-    for k, z0 in enumerate(z_starts):
-        if starts > 1:
-            progress.current().update(f"start {k + 1} of {starts}", k, starts)
-        try:
-            outcomes.append(run_start(job, z0))
-        except ManoeuvreError:
-            if k == 0:  # the prior's own start: its events must occur
-                raise
-            outcomes.append(_failed_start(z0))
-    kept = best(outcomes)
-    if kept.report is None or not kept.converged:
-        err = kept.error or SolveError("no start converged")
-        if starts > 1:
-            n_ok = sum(o.converged for o in outcomes)
-            err = SolveError(f"{err} (the best of {starts} starts; {n_ok} converged)")
-            err.solver = getattr(kept.error, "solver", {})
-        raise err
-    fwd = [t.id for t in trials if t.id in forward]
-    if fwd:
-        notes.append("fitted by forward simulation (single shooting, central differences): "
-                     + ", ".join(fwd))
-    if kept.start_info:
-        info = kept.start_info
-        notes.append(f"convex start: objective {info['objective_before']:.6g} -> "
-                     f"{info['objective_after']:.6g} (bounded Gauss-Newton step by cvxpy)")
-    notes += kept.report.notes
-    records = [o.record(o is kept) for o in outcomes] if starts > 1 else []
-    if starts > 1:
-        notes.append(f"{starts} starts (seed {seed}): {sum(o.success for o in outcomes)} "
-                     f"succeeded; kept the best, objective {kept.objective:.8g}")
-    progress.current().stage("covariance and model error")
-    res = _result(ts, ship, case, kept.nlp, kept.w, kept.report, priors, kept.start_info,
-                  notes, kept.verification)
-    res.starts = records
-    return res
+    return _Setup(ts, case, priors, notes, job)
 
 
-def _failed_start(z0):
+def _check_first(outcome):
+    """The prior's own start: its trials' events must occur."""
+    if isinstance(outcome.error, ManoeuvreError):
+        raise outcome.error
+
+
+def one_start(job: StartJob, k: int, z0: np.ndarray) -> StartOutcome:
+    """Start k (0: the prior's) of a fit: its outcome, also where its trials' events do not
+    occur (then its `error` is the ManoeuvreError, which `fit` raises for start 0)."""
+    try:
+        return run_start(job, z0)
+    except ManoeuvreError as exc:
+        return _failed_start(z0, exc if k == 0 else None)
+
+
+def _start_task(key, spec, k, z0):
+    """Start k on a worker: the fit set up once per worker process from `spec` (its digest
+    `key`), quietly (a worker's stderr is not the command's)."""
+    setup = worker_cache(("fit", key), lambda: _setup(**spec, quiet=True))
+    return one_start(setup.job, k, z0)
+
+
+def _on_cluster(cluster, spec, ts, z_starts):
+    """The outcomes of the starts, run as tasks of `cluster` (one start a task). The workers
+    get the fit's arguments and set it up themselves; a trial file is named by its path and
+    digest, so a worker that kept another version of it sets up anew."""
+    if not isinstance(spec["trialset"], TrialSet):
+        path = os.path.abspath(str(ts.file)) if ts.file else None
+        if path is not None and os.path.isfile(path):
+            spec = {**spec, "trialset": path}
+    key = hashlib.sha256(pickle.dumps(spec)).hexdigest()
+    if isinstance(spec["trialset"], str) and os.path.isfile(spec["trialset"]):
+        with open(spec["trialset"], "rb") as fh:
+            key += hashlib.sha256(fh.read()).hexdigest()
+    return cluster.map(_start_task, [(key, spec, k, z0) for k, z0 in enumerate(z_starts)],
+                       per_task=1, what="starts")
+
+
+def _failed_start(z0, error=None):
     """The outcome of a start whose events do not occur (a drawn start far from the prior)."""
-    return StartOutcome(z0, None, None, None, None, {}, 0.0,
-                        ManoeuvreError("the trials' events do not occur at this start"))
+    return StartOutcome(z0, None, None, None, {}, 0.0, error or ManoeuvreError(
+        "the trials' events do not occur at this start"))
 
 
-def _result(ts, ship, case, nlp, w, report, priors, start_info, notes, verification):
-    """The FitResult of the solution w: the analysis, the residuals, the verification (the
-    re-simulation's record, `verify`)."""
-    free = nlp.free
-    stats = analyse(nlp, w)
+def _result(setup, kept, notes):
+    """The FitResult of the start kept: its analysis, the residuals, the verification (the
+    re-simulation's record, `verify`), the model error."""
+    ts, case, priors, job = setup.ts, setup.case, setup.priors, setup.job
+    ship, space, data = job.ship, job.space, job.data
+    report, verification, stats = kept.report, dict(kept.verification), kept.analysis
+    free = space.free
     theta, at_bound = stats.theta, stats.at_bound
-    model = np.asarray(nlp.model_values(w)).ravel()
     residuals = []
-    for d, mval in zip(nlp.data, model):
+    for d, mval in zip(data, kept.model):
         residuals.append({"trial": d.trial, "quantity": d.quantity, "index": d.index,
                           "measured": d.target, "fitted": float(mval), "sigma": d.sigma,
                           "z": float((d.target - mval) / d.sigma), "kind": d.kind})
     trial_range = verification.pop("trial_range", None)
     # the model error from the residuals (measurement sigma), with the parameters' covariance
     # under it; the acceptance below stays with the measurement sigma (acceptance.py)
-    nd = len(nlp.data)
+    nd = len(data)
     model_error, cov_total, chi2_total = model_error_of(
         residuals, stats.jacobian_data, stats.jacobian_prior, stats.residuals[nd:], stats.keep,
-        nlp.space.std)
+        space.std)
     for r in residuals:
         tau = model_std(model_error, r["quantity"], r["fitted"])
         r["sigma_model"] = tau
@@ -252,7 +322,7 @@ def _result(ts, ship, case, nlp, w, report, priors, start_info, notes, verificat
     targets = {k: float(v) for k, v in ((ts.fit or {}).get("targets") or {}).items()}
     return FitResult(ts.name, ship.name, case, free, {}, parameters, stats.covariance,
                      stats.correlation, residuals, report, stats.identifiability, verification,
-                     stats.chi2, stats.dof_effective, nlp.prior_weight, start_info, notes,
+                     stats.chi2, stats.dof_effective, job.prior_weight, kept.start_info, notes,
                      trialset_file=os.path.abspath(str(ts.file)),
                      sources=dict(ts.sources), targets=targets, fit_id=new_fit_id(),
                      model_error=model_error, chi2_total=chi2_total,

@@ -1,6 +1,7 @@
 """One start of a fit, and several: `run_start(job, z0)` takes a start vector to a solved,
-verified outcome (a function of the shared `StartJob` and the start alone, so that the starts
-can be mapped in parallel), `draw_starts` draws them, `best` keeps one.
+verified and analysed outcome (a function of the shared `StartJob` and the start alone, so
+that the starts can be mapped in parallel: `fit(..., cluster=...)`), `draw_starts` draws
+them, `best` keeps one.
 
 The starts (CONTRACT: `--starts N`, `--seed S`): start 1 at the prior mean (or the given
 start), the others drawn from the priors' means and stds, whatever the prior weight,
@@ -18,6 +19,7 @@ from .. import progress
 from ..errors import ManoeuvreError, SolveError
 from ..models.ship import Ship
 from ..shooting import prepare_trial
+from .analysis import Analysis, analyse
 from .condensed import Condensed
 from .convex import convex_step
 from .multiple_shooting import ShootingNLP
@@ -83,16 +85,40 @@ class StartJob:
 
 @dataclass
 class StartOutcome:
-    """One start's result: the solution (None where it failed), its records."""
+    """One start's result: the solution (None where it failed), its records and its analysis
+    at the solution. Plain data (no CasADi objects), so that it travels from a worker.
+
+    Attributes
+    ----------
+    z0 : ndarray
+        The start (prior-std units).
+    w : ndarray or None
+        The NLP's solution.
+    report : SolverReport or None
+        None when the start failed before solving.
+    verification : dict or None
+        The re-simulation's record (`verify`).
+    start_info : dict
+        The convex start's record (empty without it).
+    wall_s : float
+        s, the start from set-up to analysis.
+    error : Exception, optional
+        Why it failed.
+    analysis : Analysis, optional
+        The linearised statistics at the solution (`analyse`).
+    model : ndarray, optional
+        The model's value of every data point at the solution.
+    """
 
     z0: np.ndarray
-    nlp: ShootingNLP | None
     w: np.ndarray | None
-    report: object  # SolverReport, or None when the start failed before solving
+    report: object
     verification: dict | None
     start_info: dict
     wall_s: float
     error: Exception | None = None
+    analysis: Analysis | None = None
+    model: np.ndarray | None = None
 
     @property
     def converged(self) -> bool:
@@ -159,7 +185,7 @@ def run_start(job: StartJob, z0: np.ndarray) -> StartOutcome:
     try:
         nlp, w, report = _solve(job, nlp, z)
     except SolveError as exc:
-        return StartOutcome(z0, None, None, getattr(exc, "report", None), None, start_info,
+        return StartOutcome(z0, None, getattr(exc, "report", None), None, start_info,
                             time.perf_counter() - t0, exc)
     report.transcription = job.transcription
     report.forward_trials = [t.id for t in fwd]
@@ -169,7 +195,10 @@ def run_start(job: StartJob, z0: np.ndarray) -> StartOutcome:
     progress.current().stage("verify (re-simulation)")
     ver = verify(job.ship, [s.trial for s in nlp.shoots] + list(nlp.forward_trials), fitted,
                  nlp.data, model)
-    return StartOutcome(z0, nlp, w, report, ver, start_info, time.perf_counter() - t0)
+    # analysed here, where the NLP is (a worker's start returns its numbers, not the NLP)
+    stats = analyse(nlp, w)
+    return StartOutcome(z0, w, report, ver, start_info, time.perf_counter() - t0,
+                        analysis=stats, model=model)
 
 
 def _solve(job, nlp, z0):
