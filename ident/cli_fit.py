@@ -117,6 +117,8 @@ def cmd_fit(args):
                 _write_failure(args, exc)
             raise
         result.command = command
+        if result.solver.fallback:  # once, whatever the output: the solver is not the usual one
+            print(f"shipident: note: {result.solver.fallback}", file=sys.stderr)
         written = ()
         if args.out:
             rep.stage("report (fit.json, figures, report.html)")

@@ -98,9 +98,11 @@ class Point:
 
 @dataclass
 class Failures:
-    """What went wrong in evaluations, counted (a solver summarises it, never streams it)."""
+    """What went wrong in evaluations, counted (a solver summarises it, never streams it).
+    `consequence`: what the solver did about such a point, for the summary."""
 
     counts: dict = field(default_factory=dict)
+    consequence: str = "rejected, the trust region shrunk"
 
     def add(self, why: str) -> None:
         self.counts[why] = self.counts.get(why, 0) + 1
@@ -110,8 +112,8 @@ class Failures:
         if not self.counts:
             return None
         parts = [f"{n} x {why}" for why, n in sorted(self.counts.items())]
-        return ("trial points that could not be evaluated (rejected, the trust region "
-                "shrunk): " + "; ".join(parts))
+        return (f"trial points that could not be evaluated ({self.consequence}): "
+                + "; ".join(parts))
 
 
 class Condensed:

@@ -219,10 +219,17 @@ def _solve(job, nlp, z0):
         # the constraints cannot be solved at the start (the RoRo 2 turn: its plant's
         # switches stall the Newton iteration): IPOPT, which needs no feasible start, and the
         # polish after it, as before the condensed solver
-        fallback = [f"the condensed Gauss-Newton solver could not solve the constraints at "
-                    f"the start ({cond.failures.summary()}); IPOPT on the full NLP instead"]
-        nlp, w, report = _solve(replace(job, solver="ipopt"), nlp, z0)
-        report.notes = fallback + report.notes
+        fallback = (f"the condensed Gauss-Newton solver could not solve the constraints at "
+                    f"the start ({cond.failures.summary()}); IPOPT on the full NLP instead")
+        try:
+            nlp, w, report = _solve(replace(job, solver="ipopt"), nlp, z0)
+        except SolveError as exc:
+            if getattr(exc, "report", None) is not None:
+                exc.report.fallback = fallback
+                exc.solver = exc.report.to_dict()
+            raise
+        report.notes = [fallback] + report.notes
+        report.fallback = fallback
         return nlp, w, report
     w0 = nlp.initial_guess(z0)
     if nlp.g.numel():

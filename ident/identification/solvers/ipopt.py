@@ -1,8 +1,19 @@
 """IPOPT on the multiple-shooting NLP, with the hand-assembled constraint Jacobian and a
-Gauss-Newton Hessian of the Lagrangian; options as `IpoptOptions`."""
+Gauss-Newton Hessian of the Lagrangian; options as `IpoptOptions`.
+
+A trial point where the NLP's functions are not finite (a simulation that diverged) is an
+evaluation error to IPOPT, which cuts its step back. CasADi warns of each such evaluation on
+stderr ("NaN detected for output g"); during the solve those warnings are counted instead
+(`EvalWarnings`) and summarised in the report, as the condensed solver counts its failed
+evaluations: counted and summarised, never streamed.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import re
+import sys
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -11,6 +22,7 @@ import numpy as np
 
 from ... import progress
 from ...errors import UserError
+from ..condensed import Failures
 from ..multiple_shooting import ShootingNLP
 from .report import SolverReport
 
@@ -92,6 +104,64 @@ class Progress(ca.Callback):
         return [0]
 
 
+#: CasADi's warning of an evaluation that was not finite (its output named in group 1)
+_NAN_WARNING = re.compile(r'WARNING\("[^"]*NaN detected for output (\w+)')
+
+
+class EvalWarnings:
+    """sys.stderr during a solve: CasADi's warnings of non-finite evaluations counted in
+    `failures`, everything else passed on to `stream` as it comes.
+
+    CasADi writes each warning in pieces ("CasADi - ", the date, ..., "]\n") through
+    Python's sys.stderr: from a piece that starts a CasADi line to its newline the pieces
+    are held, then the whole line is counted or passed on. Only the solving thread's writes
+    are held (another thread's, a progress line, go straight through).
+    """
+
+    def __init__(self, stream, failures: Failures):
+        self.stream, self.failures = stream, failures
+        self._held = ""
+        self._thread = threading.get_ident()
+
+    def write(self, text: str) -> int:
+        if threading.get_ident() != self._thread or not (
+                self._held or text.startswith("CasADi - ")):
+            return self.stream.write(text)
+        self._held += text
+        while "\n" in self._held:
+            line, _, self._held = self._held.partition("\n")
+            m = _NAN_WARNING.search(line)
+            if m:
+                self.failures.add(f"non-finite values (NaN) of {m.group(1)}")
+            else:
+                self.stream.write(line + "\n")
+        return len(text)
+
+    def close_held(self) -> None:
+        """Pass on a held piece without its newline (CasADi's, cut short)."""
+        if self._held:
+            self.stream.write(self._held)
+            self._held = ""
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+    def __getattr__(self, name):  # isatty, fileno, encoding: the stream's
+        return getattr(self.stream, name)
+
+
+@contextlib.contextmanager
+def counted_eval_warnings(failures: Failures):
+    """Within the block, CasADi's NaN warnings are counted in `failures`, not written."""
+    stream = sys.stderr
+    sys.stderr = counting = EvalWarnings(stream, failures)
+    try:
+        yield counting
+    finally:
+        counting.close_held()
+        sys.stderr = stream
+
+
 def solve_ipopt(nlp: ShootingNLP, w0: np.ndarray, options: IpoptOptions | None = None,
                 quiet: bool = False) -> tuple[np.ndarray, SolverReport]:
     """Minimise |r|^2 subject to g = 0 and the bounds from w0.
@@ -101,7 +171,8 @@ def solve_ipopt(nlp: ShootingNLP, w0: np.ndarray, options: IpoptOptions | None =
     w : ndarray
         IPOPT's last point.
     report : SolverReport
-        converged is IPOPT's own success.
+        converged is IPOPT's own success; `ipopt` records the evaluations that were not
+        finite (`failed_evaluations`, by output), and a note summarises them.
     """
     opt = (options or DEFAULTS).validate()
     f = ca.sumsqr(nlp.r)
@@ -116,10 +187,15 @@ def solve_ipopt(nlp: ShootingNLP, w0: np.ndarray, options: IpoptOptions | None =
     opts.update(opt.extra)
     solver = ca.nlpsol("fit", "ipopt", problem, opts)
     t0 = time.perf_counter()
-    sol = solver(x0=w0, lbx=nlp.lbw, ubx=nlp.ubw, lbg=nlp.lbg, ubg=nlp.ubg)
+    failures = Failures(consequence="IPOPT cut its step back")
+    with counted_eval_warnings(failures):
+        sol = solver(x0=w0, lbx=nlp.lbw, ubx=nlp.ubw, lbg=nlp.lbg, ubg=nlp.ubg)
     wall = time.perf_counter() - t0
     st = solver.stats()
+    summary = failures.summary()
     return np.asarray(sol["x"]).ravel(), SolverReport(
         method="ipopt", status=st.get("return_status"), success=bool(st.get("success")),
         iterations=int(st.get("iter_count", cb.iter)), wall_s=wall,
-        objective=float(sol["f"]), converged=bool(st.get("success")))
+        objective=float(sol["f"]), converged=bool(st.get("success")),
+        ipopt={"failed_evaluations": dict(failures.counts)},
+        notes=[f"IPOPT: {summary}"] if summary else [])

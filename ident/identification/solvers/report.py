@@ -37,6 +37,12 @@ class SolverReport:
     gauss_newton : dict, optional
         The condensed Gauss-Newton solver's record (trust radii, models, rejected steps,
         re-grids, failed evaluations counted by kind), where it ran.
+    ipopt : dict, optional
+        IPOPT's record (`failed_evaluations`: the trial points whose functions were not
+        finite, counted by output), where it ran.
+    fallback : str, optional
+        Why the condensed Gauss-Newton solver gave way to IPOPT (the constraints could not
+        be solved at the start); None when it did not.
     transcription : str, optional
         fit.json's `solver.method`: "multiple_shooting", "forward" or "mixed".
     forward_trials : list of str
@@ -56,6 +62,8 @@ class SolverReport:
     evaluations: int | None = None
     polish: dict | None = None
     gauss_newton: dict | None = None
+    ipopt: dict | None = None
+    fallback: str | None = None
     transcription: str | None = None
     forward_trials: list = field(default_factory=list)
     notes: list = field(default_factory=list, compare=False)
@@ -75,6 +83,10 @@ class SolverReport:
             out["polish"] = self.polish
         if self.gauss_newton is not None:
             out["gauss_newton"] = self.gauss_newton
+        if self.ipopt is not None:
+            out["ipopt"] = self.ipopt
+        if self.fallback is not None:
+            out["fallback"] = self.fallback
         return out
 
     @classmethod
@@ -89,5 +101,6 @@ class SolverReport:
                    converged=bool(d.get("converged", d.get("ipopt_success", False))),
                    algorithm=d.get("algorithm"), evaluations=d.get("evaluations"),
                    polish=d.get("polish"), gauss_newton=d.get("gauss_newton"),
+                ipopt=d.get("ipopt"), fallback=d.get("fallback"),
                    transcription=d.get("method") if "solver" in d else None,
                    forward_trials=list(d.get("forward_trials") or []))
