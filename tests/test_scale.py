@@ -309,3 +309,49 @@ def test_the_fit_prints_its_wall_time(twin, capsys, monkeypatch):
     code, out, err = _run(capsys, ["fit", twin, "--free", "N_r", "--kinds", "simulation",
                                    "--quiet"])
     assert code == 0 and err == ""
+
+
+def test_the_starts_of_a_fit_are_the_same_in_this_process_and_on_two_workers(
+        twin, capsys, monkeypatch):
+    """`fit --starts 3` with --workers 1 (in this process) and --workers 2 (a local cluster):
+    the same fit.json record apart from the run-dependent fields."""
+    import distributed
+
+    started = []
+    real = distributed.LocalCluster
+
+    def spy(*args, **kwargs):
+        started.append(kwargs["n_workers"])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(distributed, "LocalCluster", spy)
+    monkeypatch.setattr(progress, "STAGE_DELAY", 0.0)
+    recs, errs = {}, {}
+    for n in (1, 2):
+        code, out, errs[n] = _run(capsys, ["fit", twin, "--free", "N_r,Y_v", "--kinds",
+                                           "simulation", "--starts", "3", "--seed", "1",
+                                           "--workers", str(n), "--json"])
+        assert code == 0, errs[n]
+        recs[n] = json.loads(out)
+    assert started == [2]  # --workers 1: in this process, no cluster
+    assert "starts on 2 worker(s)" in errs[2] and "3 of 3" in errs[2]
+    assert "worker" not in errs[1]
+    starts = recs[1]["starts"]
+    assert len(starts) == 3 and sum(s["kept"] for s in starts) == 1
+    assert len({tuple(s["start"]) for s in starts}) == 3  # three different starts
+    assert _without_run_dependent(recs[1]) == _without_run_dependent(recs[2])
+
+
+def test_a_studys_refits_run_their_starts_in_their_own_process(twin, monkeypatch):
+    """A study task's refit with several starts runs them in turn where it runs: no cluster
+    within a cluster's task."""
+    from shipident.parallel import Cluster
+    from shipident.studies import leave_one_out
+
+    def no_cluster(self):
+        raise AssertionError("a cluster was started inside a study")
+
+    monkeypatch.setattr(Cluster, "_connect", no_cluster)
+    rec = leave_one_out(twin, free=["N_r"], kinds=["simulation"], starts=2, seed=3,
+                        cluster=Cluster())
+    assert all(r["success"] for r in rec["refits"])
