@@ -143,6 +143,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
     z_starts = draw_starts(space, starts, seed, space.z_of(start or {}))
     if starts > 1 and cluster is not None and cluster.remote and ship is None:
         outcomes = _on_cluster(cluster, spec, setup.ts, z_starts)
+        _check_first(outcomes[0])
     else:
         outcomes = []
         for k, z0 in enumerate(z_starts):
@@ -150,8 +151,7 @@ def fit(trialset: str | os.PathLike | TrialSet, free: Collection[str] | None = N
                 progress.current().update(f"start {k + 1} of {starts}", k, starts)
             outcomes.append(one_start(job, k, z0))
             if k == 0:
-                _check_first(outcomes[0])
-    _check_first(outcomes[0])
+                _check_first(outcomes[0])  # before the other starts run
     kept = best(outcomes)
     if kept.report is None or not kept.converged:
         err = kept.error or SolveError("no start converged")
