@@ -23,7 +23,7 @@ import pytest
 from scipy.stats import binom, norm
 
 from shipident import predict as predict_module
-from shipident.identification import analysis, fitting, verification
+from shipident.identification import analysis, starts, verification
 from shipident.identification.data import DataPoint
 from shipident.identification.fitting import fit
 from shipident.identification.space import ParameterSpace
@@ -156,7 +156,7 @@ def fit_and_capture(monkeypatch, path, weight):
         seen["nlp"], seen["w"] = nlp, w
         return analysis.analyse(nlp, w)
 
-    monkeypatch.setattr(fitting, "analyse", capture)
+    monkeypatch.setattr(starts, "analyse", capture)  # where a start is analysed
     res = fit(path, free=["N_r"], prior_weight=weight, kinds=["simulation"])
     assert res.success
     return res, seen["nlp"], seen["w"]
