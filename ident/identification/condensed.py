@@ -44,6 +44,14 @@ MIN_DAMPING = 1 / 16
 #: before full Newton takes over: on the mismatch table the chord contracts by 0.1-0.4 a
 #: step at a fifth of a Newton step's cost.
 CHORD_MAX_IT, CHORD_RATE = 20, 0.7
+#: Newton from the node states is given up (for Newton from the intervals chained forward,
+#: `ShootingNLP.propagated`) when a step after the first SLOW_AFTER cuts the largest defect by
+#: less than SLOW_RATE. RoRo 2's turn (load control and governor switches of 0.2-1 % rack
+#: width): from the forward run's nodes (defects up to 3.5e-3, in the pitch) the steps cut
+#: the defect by 0.5-0.9 each and stood at 2.6e-5 after 20; the second-order term along the
+#: first Newton step was 4.7e-3, larger than the defect it was to remove. Chained, the events'
+#: defect went 1.1e-3, 7.6e-7, 2.3e-12.
+SLOW_AFTER, SLOW_RATE = 3, 0.5
 
 
 class Point:
@@ -131,6 +139,8 @@ class Condensed:
         self.failures = Failures()
         self.regrids = 0
         self.evaluations = 0
+        self.chained = 0  # evaluations whose constraints were solved from chained intervals
+        self._why = []  # what went wrong in the current evaluation's attempts
 
     # -- the grid --------------------------------------------------------------------------
     def regridded(self, z: np.ndarray) -> ShootingNLP | None:
@@ -178,13 +188,7 @@ class Condensed:
         z = w[nlp.kinds == "z"]
         w_new = self._chord(nlp, w, lu) if lu is not None else None
         if w_new is None:
-            w_new = self._restore(nlp, w)
-        if w_new is None and fallback is not None:
-            # the linear prediction can overshoot where the states respond nonlinearly:
-            # from the base point's states instead
-            w2 = fallback.copy()
-            w2[nlp.kinds == "z"] = z
-            w_new = self._restore(nlp, w2)
+            w_new = self._restores(nlp, w, fallback)
         if allow_regrid and nlp.shoots and (w_new is None or self.needs_regrid(nlp, w_new[0])):
             fresh = self.regridded(z)
             if fresh is not None:
@@ -197,6 +201,28 @@ class Condensed:
             return None
         w_new, cg = w_new
         return self._point(nlp, w_new, cg)
+
+    def _restores(self, nlp, w, fallback):
+        """`_restore`'s attempts in turn, from the cheapest start; what went wrong is counted
+        in `failures` only when every attempt failed (a later one recovered otherwise)."""
+        self._why = []
+        z = w[nlp.kinds == "z"]
+        w_new = self._restore(nlp, w)
+        if w_new is None:
+            # Newton from the nodes outside its quadratic region (steep plant switches): from
+            # the intervals chained forward instead, re-chained after every step
+            w_new = self._restore(nlp, w, chained=True)
+            self.chained += w_new is not None
+        if w_new is None and fallback is not None:
+            # the linear prediction can overshoot where the states respond nonlinearly:
+            # from the base point's states instead
+            w2 = fallback.copy()
+            w2[nlp.kinds == "z"] = z
+            w_new = self._restore(nlp, w2)
+        if w_new is None:
+            for why in dict.fromkeys(self._why):
+                self.failures.add(why)
+        return w_new
 
     def _chord(self, nlp, w, lu):
         """(w, None) with the constraints solved by the chord method: Newton steps with the
@@ -223,49 +249,67 @@ class Condensed:
             c = np.asarray(nlp._g_only(w)).ravel()
         return None
 
-    def _restore(self, nlp, w):
+    def _restore(self, nlp, w, chained=False):
         """(w, (c, J_c)) with the constraints solved at w's z by damped Newton, or None. The
         step lengths are tried on the constraint values alone (one mapped call of the
-        intervals, without their Jacobians), the Jacobian taken once a step is accepted."""
+        intervals, without their Jacobians), the Jacobian taken once a step is accepted.
+
+        Plain (`chained` False), the iteration gives up as soon as a step after the first
+        SLOW_AFTER cuts the largest defect by less than SLOW_RATE: Newton is then outside its
+        quadratic region. `chained`: the node states are first, and after every step again,
+        the intervals chained forward from each trial's first state (`ShootingNLP.
+        propagated`), so continuity holds exactly and Newton works on the events, steady
+        balances and the phase durations, approach unknowns that they fix (at a point where
+        continuity holds, the same step as Newton on that reduced system)."""
         if not nlp.g.numel():
             return w, None
         iy = np.flatnonzero(nlp.kinds != "z")
         fun = nlp.g_function()
         if getattr(nlp, "_g_only", None) is None:
             nlp._g_only = ca.Function("g", [nlp.w], [nlp.g])
+        if chained:
+            w = nlp.propagated(w)
+            if w is None:
+                self._why.append("non-finite states in the chained intervals")
+                return None
         c, Jc = fun(w, [])
         c = np.asarray(c).ravel()
-        for _ in range(RESTORE_MAX_IT):
+        norm = np.inf
+        for it in range(RESTORE_MAX_IT):
             if not np.all(np.isfinite(c)):
-                self.failures.add("non-finite constraint values (NaN) in the re-solve")
+                self._why.append("non-finite constraint values (NaN) in the re-solve")
                 return None
-            norm = float(np.abs(c).max())
+            last, norm = norm, float(np.abs(c).max())
+            if not chained and it > SLOW_AFTER and norm > SLOW_RATE * last:
+                return None  # not a failure: the chained iteration takes over
             if norm < RESTORE_TOL:
                 if np.all(w[nlp.kinds == "tau"] > 0):
                     return w, (c, Jc)
-                self.failures.add("a phase duration not positive")
+                self._why.append("a phase duration not positive")
                 return None
             try:
                 lu = spla.splu(sparse_csc(Jc)[:, iy].tocsc())
             except RuntimeError:
-                self.failures.add("a singular constraint Jacobian")
+                self._why.append("a singular constraint Jacobian")
                 return None
             step = lu.solve(c)
             a = 1.0
             while True:
                 w2 = w.copy()
                 w2[iy] -= a * step
-                c2 = np.asarray(nlp._g_only(w2)).ravel()
+                if chained:
+                    w2 = nlp.propagated(w2)
+                c2 = np.asarray(nlp._g_only(w2)).ravel() if w2 is not None else [np.nan]
                 if np.all(np.isfinite(c2)) and np.abs(c2).max() < norm:
                     break
                 a *= 0.5
                 if a < MIN_DAMPING:
-                    self.failures.add("the constraints' Newton iteration stalled")
+                    self._why.append("the constraints' Newton iteration stalled")
                     return None
             w = w2
             c, Jc = fun(w, [])
             c = np.asarray(c).ravel()
-        self.failures.add("the constraints not solved in "
+        self._why.append("the constraints not solved in "
                           f"{RESTORE_MAX_IT} Newton steps")
         return None
 

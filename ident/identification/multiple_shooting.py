@@ -68,6 +68,7 @@ class ShootingNLP:
         ubw += space.z_hi.tolist()
         kinds += ["z"] * nfree
         g, shots = [], []  # constraints other than continuity; the trials' intervals
+        chains = []  # per trial: what `propagated` chains its intervals from
         idx = {n: k for k, n in enumerate(names)}
         n_idx = list(ship.control_names).index("n_cmd")
         models, layout = [], {}  # boundary quantities per trial; (trial, quantity) -> rows
@@ -148,6 +149,8 @@ class ShootingNLP:
                 xd = ship.rhs(x_first[:nx], u_first, p, ca.DM(su.e))
                 g.append(xd[iu] * ship.L / su.U0**2)
             # decision variables of this trial
+            chains.append((len(kinds) + nph, K, x_first, U, H, np.asarray(su.e, dtype=float),
+                           x_scale))
             w_parts += [tau, ca.vec(Xs)]
             lbw += [TAU_MIN] * nph + [-np.inf] * (nxa * K)
             ubw += [TAU_MAX] * nph + [np.inf] * (nxa * K)
@@ -187,6 +190,10 @@ class ShootingNLP:
                 else:
                     layout[t.id, q] = start + k
         self.w = ca.vertcat(*w_parts)
+        self._chains = [(off, K, e, sc) for off, K, _, _, _, e, sc in chains]
+        self._chain_inputs = ca.Function("chain_inputs", [self.w], [theta] + [
+            v for c in chains for v in c[2:5]])
+        self._base = base
         self.kinds = np.array(kinds)
         self.lbw, self.ubw = np.array(lbw, dtype=float), np.array(ubw, dtype=float)
         g_other = ca.vertcat(*g) if g else ca.MX(0, 1)
@@ -287,6 +294,30 @@ class ShootingNLP:
             if self.trial_vars[ts.trial.id][4] is not None:
                 parts.append([1.0])
         return np.concatenate(parts)
+
+    def propagated(self, w: np.ndarray) -> np.ndarray | None:
+        """w with every trial's node states replaced by its intervals chained from its first
+        state at w's parameters, phase durations and approach unknowns: the continuity
+        constraints then hold to rounding (the events and steady balances need not). None
+        where the chain gives non-finite states.
+
+        A forward simulation on the transcription's own grid and integrator: the start of the
+        constraints' Newton iteration where the plant's steep (smooth) switches make the
+        continuity defects so nonlinear in the node states that Newton from the nodes stalls
+        (`shipident.identification.condensed`)."""
+        w = np.array(w, dtype=float)
+        vals = [np.asarray(v, dtype=float) for v in self._chain_inputs(w)]
+        theta, base = vals[0].ravel(), self._base
+        for j, (off, K, e, sc) in enumerate(self._chains):
+            x, U, H = vals[1 + 3 * j].ravel(), vals[2 + 3 * j], vals[3 + 3 * j].ravel()
+            nodes = np.empty((len(sc), K))
+            for k in range(K):
+                x = np.asarray(self.phi(x, U[:, k], theta, base, e, H[k]), dtype=float).ravel()
+                if not np.all(np.isfinite(x)):
+                    return None
+                nodes[:, k] = x
+            w[off:off + nodes.size] = (nodes / sc[:, None]).ravel(order="F")
+        return w
 
     def restore(self, w: np.ndarray, tol: float = 1e-10, max_it: int = 20):
         """(w with every variable but z re-solved from the constraints by a damped Newton

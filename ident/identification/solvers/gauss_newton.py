@@ -195,6 +195,7 @@ def solve_gauss_newton(cond: Condensed, z0: np.ndarray,
 
     def report(status, converged, it, notes=()):
         rec = dict(record, regrids=cond.regrids, evaluations=cond.evaluations,
+                   chained=cond.chained,
                    failed_evaluations=dict(cond.failures.counts))
         notes = list(notes)
         summary = cond.failures.summary()
