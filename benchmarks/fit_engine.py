@@ -3,12 +3,9 @@ default) against the forward least squares (every trial forward-simulated: scipy
 the polish) from the same random starts, side by side, on every case study and on a
 model-mismatch table:
 
-* catamaran: the file's 13 free parameters and priors, its 14 sea-trial values (the soft
-  targets left out, as in benchmarks/fit_catamaran.py: the acceleration's time to speed is
-  not a phase-boundary quantity), every trial by multiple shooting;
-* roro1, roro2: the file's set-up (its crash stop stays forward-simulated in the shooting fit
-  where the trial file lists it under fit.forward: then the shooting fit is "mixed");
-* herso1 case 1: the file's set-up;
+* catamaran, roro1, roro2, herso1 (case 1): each trial file's own set-up (free parameters,
+  priors, records, the catamaran's two soft targets included), every trial by multiple
+  shooting (no shipped file lists a trial under fit.forward);
 * mismatch: a KVLCC2 L7 table simulated with yaw derivatives that depend on speed (N_r
   (1 + 5 dFn), N_v (1 - 2.5 dFn) about the design Froude number; turns and zig-zags at two
   speeds), fitted by the standard model, which has no speed dependence, with six free
@@ -64,17 +61,15 @@ def mismatch_table(tmp):
 
 
 def cases(tmp):
-    """{name: (trial set, fit keywords common to both methods, shooting-only keywords)}."""
-    cat = load_trialset("catamaran")
-    cat.fit = dict(cat.fit, soft=[])
+    """{name: (trial set, fit keywords of both methods)}."""
     return {
-        "catamaran": (cat, {}, {"forward": []}),
-        "roro1": (load_trialset("roro1"), {}, {}),
-        "roro2": (load_trialset("roro2"), {}, {}),
-        "herso1": (load_trialset("herso1"), {"case": 1}, {}),
+        "catamaran": (load_trialset("catamaran"), {}),
+        "roro1": (load_trialset("roro1"), {}),
+        "roro2": (load_trialset("roro2"), {}),
+        "herso1": (load_trialset("herso1"), {"case": 1}),
         "mismatch": (load_trialset(mismatch_table(tmp)),
                      {"free": MISMATCH_FREE, "prior_weight": 0.0, "kinds": ["simulation"],
-                      "ship": load_ship("kvlcc2_l7")}, {}),
+                      "ship": load_ship("kvlcc2_l7")}),
     }
 
 
@@ -122,14 +117,14 @@ def main(argv=None):
     all_cases = cases(tmp)
     out = {}
     for name in [c.strip() for c in args.cases.split(",") if c.strip()]:
-        ts, common, shoot_only = all_cases[name]
+        ts, common = all_cases[name]
         space = space_of(ts, common)
         n = args.starts or DEFAULT_STARTS[name]
         starts = [space.values(z) for z in draw_starts(space, n, args.seed, space.z_of({}))]
-        one(ts, starts[0], {**common, **shoot_only})  # warm the compiled-code cache
+        one(ts, starts[0], common)  # warm the compiled-code cache
         rows = {"multiple_shooting": [], "forward": []}
         for k, start in enumerate(starts):
-            rows["multiple_shooting"].append(one(ts, start, {**common, **shoot_only}))
+            rows["multiple_shooting"].append(one(ts, start, common))
             rows["forward"].append(one(ts, start, {**common, "method": "forward"}))
             # progress on stderr, also with --json (stdout holds only the record)
             ms, fw = rows["multiple_shooting"][-1], rows["forward"][-1]

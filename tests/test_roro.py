@@ -420,3 +420,19 @@ def test_turning_fit_with_the_plant_in_the_loop_converges_and_verifies():
     # most of that gap, not just move
     assert abs(td["fitted"] - td["measured"]) < 0.6 * abs(632.7 - td["measured"])
     assert res.std()["N_r"] > 0
+
+
+def test_roro2_turn_fit_solves_its_constraints_without_the_ipopt_fallback():
+    """Ship 2's turn (constant revolutions: the load control holds the pitch on the engine's
+    limit, switches 0.2-1 % rack wide) by the condensed Gauss-Newton solver: Newton from the
+    forward run's nodes is slow there, from the intervals chained forward it converges
+    (`Condensed._restore`); before, the start could not be solved and the fit fell back to
+    IPOPT on the full NLP."""
+    res = fit("roro2", free=["N_r"], only=["turn35"])
+    assert res.success and res.verification["ok"]
+    solver = res.solver.to_dict()
+    assert (solver["method"], solver["solver"]) == ("multiple_shooting", "gauss_newton")
+    assert not any("IPOPT" in n for n in res.notes), res.notes
+    assert solver["gauss_newton"]["chained"] >= 1  # the chained solve did the work
+    td = {r["quantity"]: r for r in res.residuals}["tactical_diameter_m"]
+    assert abs(td["fitted"] - td["measured"]) < 0.1 * td["measured"]

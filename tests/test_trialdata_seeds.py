@@ -138,6 +138,26 @@ def test_seed_sets_are_shipped_and_records_follow_the_contract():
                 assert rec["source"].startswith(f"seed {seed} "), rec
 
 
+def test_no_shipped_trial_file_fits_a_trial_forward_or_drops_a_record():
+    """Every record a shipped trial file fits (soft targets included) is fitted by multiple
+    shooting: no `fit.forward` list, and no fitted quantity skipped as not expressible at a
+    phase boundary."""
+    from shipident.identification.data import fit_selection
+
+    for name in list_trialsets():
+        ts = load_trialset(name)
+        if not ts.fit:
+            continue
+        assert not ts.fit.get("forward"), (name, ts.fit.get("forward"))
+        for case in sorted(ts.cases) or [ts.fit_case(None)]:
+            trials, data, skipped = fit_selection(ts, case)
+            assert data and not skipped, (name, case, skipped)
+            for key in ts.fit.get("soft") or ():
+                tid, quantity = key.split(":", 1)
+                if any(t.id == tid for t in trials):
+                    assert any(d.trial == tid and d.quantity == quantity for d in data), key
+
+
 # ---- catamaran ------------------------------------------------------------------------------
 
 def test_catamaran_particulars_are_assumed_except_what_the_seed_gives():

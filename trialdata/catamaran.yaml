@@ -269,16 +269,19 @@ fit:
     coefficient and 0.6 on the slew rate (both assumptions), 0.5 on the jets' flow per rpm (it
     balances an assumed resistance at an assumed speed), the parameter files' own elsewhere, 0
     +- 2 and 0 +- 20 on the Froude-number coefficients (a twentieth of their range). The trials
-    are fitted by multiple shooting with the condensed Gauss-Newton solver, the acceleration
-    alone by forward simulation (`forward`): its time to speed is no phase-boundary quantity
-    (the fit is "mixed"). Until 2026-12-18 every trial was forward-simulated (scipy's bounded
-    least squares), because IPOPT on the multiple-shooting NLP did not converge (0 of 3);
-    benchmarks/fit_engine.py compares the two methods from the same starts (docs/benchmarks.md). The paper's simulated speed loss (40 %, sigma 25 %) and acceleration time (50 s,
-    sigma 30 %) are in the fit as soft targets (`soft`).
+    are all fitted by multiple shooting with the condensed Gauss-Newton solver, the
+    acceleration too (its time to speed is the boundary of a phase that ends where the speed
+    reaches its fraction of the final speed). Until 2026-12-18 every trial was forward-
+    simulated (scipy's bounded least squares), because IPOPT on the multiple-shooting NLP did
+    not converge (0 of 3); benchmarks/fit_engine.py compares the two methods from the same
+    starts (docs/benchmarks.md). The paper's simulated speed loss (40 %, sigma 25 %) and
+    acceleration time (50 s, sigma 30 %) are in the fit as soft targets (`soft`): 16 values.
 
-    Result: converges (13 condensed Gauss-Newton iterations, the NL2SOL correction in about
-    half of them; objective 60.6466, the all-forward fit's 60.6521: the same minimum, the two
-    transcriptions' discretisations apart), verified. chi2 36.7 on 10.6 effective dof = 3.48
+    Result: converges (20 condensed Gauss-Newton iterations, the NL2SOL correction in 8 of
+    them, 34 evaluations, 6 re-grids; objective 60.64655, the all-forward fit's 60.6521: the
+    same minimum, the two transcriptions' discretisations apart; the fit with the acceleration
+    forward-simulated reached 60.6466, with the fitted values below to the digits given), verified
+    (the re-simulation within 1.6e-4 relative). chi2 36.7 on 10.6 effective dof = 3.48
     per dof: the target of 2 is MISSED; largest |z| 2.88, no residual beyond 3 sigma: met. Overshoots at 1940 rpm 7.3, 9.0, 9.3,
     9.3, 9.3 deg (measured 13, 5, 5, 7, 6), at 1000 rpm 15.5, 15.6, 15.3, 15.2, 15.2 (11, 17,
     17, 18, 16); turning diameters 91.7 m (90) and 294 m (288); stop 64.6 m and 14.5 s (54 m, 14
@@ -350,7 +353,6 @@ fit:
   free: [N_r, N_r_fn1, N_r_fn2, N_v, N_v_fn1, Y_v_fn1, C_cf, jet_slew_rate, jet_flow_coef,
          jet_eta_rev, m_x, m_y, J_z]
   targets: {chi2_per_dof: 2, max_abs_z: 3}  # the case study's acceptance
-  forward: [accel_rpm1940]
   soft: ["turn30_rpm1940:speed_loss_pct", "accel_rpm1940:time_to_speed_s"]
   priors:
     N_r: {rel: 0.8}
