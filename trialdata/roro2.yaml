@@ -156,36 +156,32 @@ fit:
     Fits the sea-trial values of Tables 4 and 6 (tactical diameter, advance, crash-stop track
     reach and stopping time: 4 values) with 2 free parameters, so 2 degrees of freedom before
     the priors, as for Ship 1: N_r for the turn, the thrust deduction astern for the stop (prior
-    0 +- 0.15, assumed as for Ship 1). The turn is fitted by multiple shooting, the crash stop
-    by forward simulation (`forward`), because its multiple-shooting NLP does not converge
-    with the IPOPT engine: from the same start (after the convex step) IPOPT runs its 300
-    iterations with the objective wandering between 11.3 and 11.5 (below the forward
-    optimum's 18.15: the iterates are infeasible), evaluations at trial points give NaN in
-    the continuity of the crash stop's intervals 4-9 (21-50 s after the order), and the
-    polish cannot re-solve the constraints at IPOPT's last point. After 60 iterations the
-    continuity defects (scaled) are 1-16 in the governor integrator, shaft speed and charge
-    pressure of the intervals from 93 to 130 s, and the last phase's duration has grown to
-    1.77 times its guess. The stop without a crash-stop program runs through two regimes where
-    a smooth but steep switch holds the engine on a limit for tens of seconds: 16-40 s the
-    propeller drives the shaft to the overspeed cut (fuel rack limit about 0, the cut's width
-    1 % of rated speed) with the turbine protection slowing the reversal, and from 55 s to the
-    stop the 4-stroke's torque limit with the load control taking pitch off (the rack command
-    0.6-1 % above its limit; the load control's switch is 0.2 % rack wide). Ship 1's stop (a
-    program that idles the engine through the reversal, a 2-stroke without the falling torque
-    limit) converges by multiple shooting. The crash stop alone with t_P_astern alone free
-    fails the same way (300 iterations, objective 0.089, NaN in the continuity of the interval
-    at about 68 s, in the load-control regime). (Before the crash-stop program's release became
-    a phase boundary, both crash stops failed by multiple shooting.)
+    0 +- 0.15, assumed as for Ship 1). Both trials are fitted by multiple shooting with the
+    condensed Gauss-Newton solver. The plant holds the engine on a limit through smooth but
+    steep switches for much of both trials: in the turn (constant revolutions) the load control
+    keeps the pitch where the engine just carries the load (its switch 0.2 % rack wide, the
+    rack limits' 1 %); in the stop without a crash-stop program the propeller drives the shaft
+    to the overspeed cut (1 % of rated speed wide) with the turbine protection slowing the
+    reversal (16-40 s), then the 4-stroke's torque limit with the load control taking pitch
+    off (from 55 s to the stop). There the continuity defects are strongly nonlinear in the
+    node states, and Newton's method from the forward run's nodes can stall (the turn's: defects
+    up to 3.5e-3 in the pitch, 2.6e-5 after 20 steps); the constraints are then solved from the
+    intervals chained forward (docs/method.md, the solver's condensing step).
 
-    Result: converges in 20 IPOPT iterations (about 5 min on an idle machine, 16 min on a
-    loaded one: each forward crash stop takes about 1 s), verified; chi2 4.47 on 2.45
+    Result: converges in 10 Gauss-Newton iterations (12 evaluations, 1 re-grid, 2 of them
+    solved from the chained intervals; 30 s of solver time, about 1 min in all on the loaded
+    2-core machine), verified (the re-simulation within 1.4e-4 relative); objective 18.15645,
+    the all-forward fit's 18.15302 (docs/benchmarks.md; the two transcriptions'
+    discretisations apart). The former fit (the crash stop forward-simulated, IPOPT, 20
+    iterations) gave the values below to the digits given, the turn's pitch 0.1 % of design
+    lower. chi2 4.47 on 2.45
     effective dof; N_r -0.0013 +- 0.0043 (prior -0.0299 +- 0.0100: 2.8 sigma away, almost no
     linear yaw damping, which says the prior turn is too wide for another reason than N_r),
     t_P_astern 0.35 +- 0.08. Tactical diameter 551 m (measured 537, +2.6 %), advance 475 m
     (444, +6.9 %), track reach 850 m (887, -4.1 %), stopping time 161 s (188, -14.5 %). The
     fitted model with a crash-stop program stops in 839 m, 1.3 % shorter (the seed's
-    simulation: 775 and 742 m, 4.3 %). Pitch in the turn: outer 77.6 +- 1.7 %, inner 77.3 +-
-    1.3 % of design (seed 73 and 82 %).
+    simulation: 775 and 742 m, 4.3 %). Pitch in the turn: outer 77.7 %, inner 77.4 % of design
+    (seed 73 and 82 %).
 
     Target, every value within 5 %: MISSED for the advance (+6.9 %) and the stopping time (-14.5
     %). The advance is the turn's initial response and the tactical diameter its steady part;
@@ -199,7 +195,6 @@ fit:
     a small residual speed).
   free: [N_r, t_P_astern]
   targets: {within_pct: 5}  # the case study's acceptance
-  forward: [crashstop]
   priors:
     t_P_astern: {mean: 0.0, std: 0.15}
 

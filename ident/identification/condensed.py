@@ -189,6 +189,8 @@ class Condensed:
         w_new = self._chord(nlp, w, lu) if lu is not None else None
         if w_new is None:
             w_new = self._restores(nlp, w, fallback)
+        # what went wrong counts only if the point cannot be evaluated at all
+        why = list(self._why) if w_new is None else []
         if allow_regrid and nlp.shoots and (w_new is None or self.needs_regrid(nlp, w_new[0])):
             fresh = self.regridded(z)
             if fresh is not None:
@@ -196,15 +198,18 @@ class Condensed:
                 pt = self._solve_at(fresh, fresh.initial_guess(z), None, allow_regrid=False)
                 if pt is not None:
                     self.nlp = fresh
+                else:
+                    self._count(why)
                 return pt
         if w_new is None:
+            self._count(why)
             return None
         w_new, cg = w_new
         return self._point(nlp, w_new, cg)
 
     def _restores(self, nlp, w, fallback):
-        """`_restore`'s attempts in turn, from the cheapest start; what went wrong is counted
-        in `failures` only when every attempt failed (a later one recovered otherwise)."""
+        """`_restore`'s attempts in turn, from the cheapest start; what went wrong in them is
+        left in `_why` (counted by `_solve_at` only if the point cannot be evaluated)."""
         self._why = []
         z = w[nlp.kinds == "z"]
         w_new = self._restore(nlp, w)
@@ -219,10 +224,11 @@ class Condensed:
             w2 = fallback.copy()
             w2[nlp.kinds == "z"] = z
             w_new = self._restore(nlp, w2)
-        if w_new is None:
-            for why in dict.fromkeys(self._why):
-                self.failures.add(why)
         return w_new
+
+    def _count(self, why):
+        for reason in dict.fromkeys(why):
+            self.failures.add(reason)
 
     def _chord(self, nlp, w, lu):
         """(w, None) with the constraints solved by the chord method: Newton steps with the
