@@ -5,10 +5,9 @@ differences), in the same run.
 
     python benchmarks/fit_roro.py [--json] [--ship roro1|roro2]
 
-Prints each method's solver status, IPOPT iterations, objective, solver and total wall time
-and the fitted parameters with their std. `--ship roro2` runs RoRo Ship 2 the same way (about
-20 min: its crash stop does not converge by multiple shooting, 300 iterations, and its forward
-fit takes about 5 min on an idle machine).
+Prints each method's solver status, iterations, objective, solver and total wall time
+and the fitted parameters with their std. `--ship roro2` runs RoRo Ship 2 the same way (its
+forward fit of the crash stop takes about 5 min on an idle machine).
 """
 
 import argparse

@@ -187,9 +187,8 @@ def _solve(job, nlp, z0):
             if not report.converged:
                 raise _failure(report)
             return pt.nlp, pt.w, report
-        # the constraints cannot be solved at the start (the RoRo 2 turn: its plant's
-        # switches stall the Newton iteration): IPOPT, which needs no feasible start, and the
-        # polish after it, as before the condensed solver
+        # the constraints cannot be solved at the start, not even from the chained
+        # intervals: IPOPT, which needs no feasible start, and the polish after it
         fallback = [f"the condensed Gauss-Newton solver could not solve the constraints at "
                     f"the start ({cond.failures.summary()}); IPOPT on the full NLP instead"]
         nlp, w, report = _solve(replace(job, solver="ipopt"), nlp, z0)
