@@ -149,6 +149,31 @@ def test_assembled_constraint_jacobian_matches_casadi(tmp_path, ship, track):
                        rtol=1e-12, atol=1e-12)
 
 
+def test_propagated_nodes_satisfy_continuity_and_keep_every_other_variable(tmp_path, ship):
+    """`ShootingNLP.propagated` (the start of the chained re-solve of the constraints) chains
+    each trial's intervals from its first state, through a free approach speed, free
+    revolutions and an acceleration's free final speed: continuity then holds to rounding
+    from a point off the guess, and every variable but the node states is kept."""
+    doc = synth_trialset("kvlcc2_l7", ["turn:35", "zigzag:10/10", "accel"],
+                         per_manoeuvre=[{"rps": 11.85}, {"u0": 1.179}, {"rps": 11.85}],
+                         quantities=["advance_m", "overshoot_deg", "time_to_speed_s"])
+    ts = load_trialset(write_synth(doc, str(tmp_path / "chain.yaml")))
+    data, _ = select_data(ts, ts.trials, ("simulation",))
+    free = ["N_r", "Y_v", "R_0"]
+    shoots = [prepare_trial(ship, t, ship.params.values) for t in ts.trials]
+    nlp = ShootingNLP(Problem(ship, ParameterSpace.of(ship, free, priors_for(ship, free)),
+                              data, 1.0, shoots))
+    w = nlp.initial_guess(np.array([0.3, -0.2, 0.1]))
+    w = w + 1e-3 * np.random.default_rng(0).normal(size=w.size)
+    g_of = ca.Function("g", [nlp.w], [nlp.g])
+    x = nlp.kinds == "x"
+    n_cont = int(x.sum())  # continuity rows come first, one per node state
+    assert np.abs(np.asarray(g_of(w)).ravel()[:n_cont]).max() > 1e-4
+    wp = nlp.propagated(w)
+    assert np.abs(np.asarray(g_of(wp)).ravel()[:n_cont]).max() < 1e-10
+    assert np.array_equal(wp[~x], w[~x])
+
+
 def test_convex_start_lowers_the_starting_objective(twin_file, ship):
     ts = load_trialset(twin_file)
     data, _ = select_data(ts, ts.trials, ("simulation",))

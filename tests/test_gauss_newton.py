@@ -35,7 +35,7 @@ class _NLP:
 
 class Toy:
     """A condensed problem of a residual function of z alone, with the interface the solver
-    reads (start, at, failures, regrids, evaluations); `bad(z)` marks points that cannot be
+    reads (start, at, failures, regrids, chained, evaluations); `bad(z)` marks points that cannot be
     evaluated (a re-solve that fails)."""
 
     def __init__(self, residuals, jacobian, names, bad=None):
@@ -44,6 +44,7 @@ class Toy:
         self.problem = _Problem(len(names))
         self.failures = Failures()
         self.regrids = 0
+        self.chained = 0
         self.evaluations = 0
         self.visited = []
 
