@@ -278,10 +278,13 @@ fit:
     acceleration time (50 s, sigma 30 %) are in the fit as soft targets (`soft`): 16 values.
 
     Result: converges (20 condensed Gauss-Newton iterations, the NL2SOL correction in 8 of
-    them, 34 evaluations, 6 re-grids; objective 60.64655, the all-forward fit's 60.6521: the
-    same minimum, the two transcriptions' discretisations apart; the fit with the acceleration
-    forward-simulated reached 60.6466, with the fitted values below to the digits given), verified
-    (the re-simulation within 1.6e-4 relative). chi2 36.7 on 10.6 effective dof = 3.48
+    them, 34 evaluations, 6 re-grids; objective 60.64655; the fit with the acceleration
+    forward-simulated reached 60.6466, with the fitted values below to the digits given),
+    verified (the re-simulation within 1.6e-4 relative). The all-forward fit (`--method
+    forward`) from the same start does not converge: scipy's least squares (dogbox, then
+    trust-region reflective, 136 iterations) and the polish stop at objective 60.63897 with
+    a Newton decrement of 0.0013 (2026-12-18, benchmarks/fit_engine.py, one start; the two
+    transcriptions' discretisations differ by about that). chi2 36.7 on 10.6 effective dof = 3.48
     per dof: the target of 2 is MISSED; largest |z| 2.88, no residual beyond 3 sigma: met. Overshoots at 1940 rpm 7.3, 9.0, 9.3,
     9.3, 9.3 deg (measured 13, 5, 5, 7, 6), at 1000 rpm 15.5, 15.6, 15.3, 15.2, 15.2 (11, 17,
     17, 18, 16); turning diameters 91.7 m (90) and 294 m (288); stop 64.6 m and 14.5 s (54 m, 14
