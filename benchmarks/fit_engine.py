@@ -13,12 +13,14 @@ model-mismatch table:
   per dof about 5.6) from a structurally different model.
 
     python benchmarks/fit_engine.py [--json] [--cases catamaran,roro1,...] [--starts N]
-                                    [--seed S] [--shard K/N]
+                                    [--seed S] [--shard K/N] [--forward-starts M]
     python benchmarks/fit_engine.py --merge SHARD.json ... [--json]
 
 `--shard K/N` runs only every N-th start (from K, 0-based) so that one case's starts can run
 in N processes at once (each warms its own cache first); `--merge` prints the record of the
-shards' `--json` outputs joined.
+shards' `--json` outputs joined. `--forward-starts M` runs the forward baseline from the
+first M starts only (on the RoRo ferries it takes 20 to 60 times as long as multiple
+shooting); the comparison of objectives is then over those starts (`compared_starts`).
 
 The starts are drawn as `shipident fit --starts` draws them (start 1 at the prior mean, the
 others from the priors' means and stds, clipped to the bounds; `--starts N` overrides every
@@ -124,11 +126,15 @@ def summary(rows):
 
 def case_record(rows):
     """A case's record from its runs {method: [run, ...]} (in start order)."""
-    lower = sum(1 for a, b in zip(rows["multiple_shooting"], rows["forward"])
+    forward = {r.get("start"): r for r in rows["forward"]}
+    pairs = [(a, forward[a.get("start")]) for a in rows["multiple_shooting"]
+             if a.get("start") in forward]
+    lower = sum(1 for a, b in pairs
                 if a["objective"] is not None and (b["objective"] is None or a["objective"]
                                                    <= b["objective"] * (1 + OBJ_REL)))
     rec = {m: summary(r) for m, r in rows.items()}
     rec["shooting_at_or_below_forward"] = lower
+    rec["compared_starts"] = len(pairs)
     rec["time_ratio_forward_over_shooting"] = (rec["forward"]["median_wall_s"]
                                                / rec["multiple_shooting"]["median_wall_s"])
     rec["runs"] = rows
@@ -160,6 +166,9 @@ def main(argv=None):
     ap.add_argument("--shard", default="0/1",
                     help="K/N: run only the starts k with k %% N == K (0-based), to spread "
                          "one case over processes; --merge joins the shards' --json files")
+    ap.add_argument("--forward-starts", type=int, default=None, metavar="M",
+                    help="run the forward baseline from the first M starts only (it can "
+                         "take 20 times as long as multiple shooting)")
     ap.add_argument("--merge", nargs="+", metavar="JSON",
                     help="print the record of these shards' --json outputs instead of running")
     args = ap.parse_args(argv)
@@ -180,7 +189,7 @@ def main(argv=None):
                   f"{s['median_wall_s']:9.1f} {obj:>12s}")
         print(f"{'':10s} forward / shooting time {rec['time_ratio_forward_over_shooting']:.2f}x;"
               f" shooting at or below forward's objective on "
-              f"{rec['shooting_at_or_below_forward']}/{rec['multiple_shooting']['starts']}")
+              f"{rec['shooting_at_or_below_forward']}/{rec['compared_starts']}")
     return 0
 
 
@@ -201,13 +210,17 @@ def run_cases(args):
             if k % shards != shard:
                 continue
             rows["multiple_shooting"].append({"start": k + 1, **one(ts, start, common)})
-            rows["forward"].append({"start": k + 1,
-                                    **one(ts, start, {**common, "method": "forward"})})
+            ms = rows["multiple_shooting"][-1]
+            line = (f"  {name} start {k + 1}/{n}: shooting {ms['success']} "
+                    f"{ms['wall_s']:.1f} s obj {ms['objective']}")
+            if args.forward_starts is None or k < args.forward_starts:
+                rows["forward"].append({"start": k + 1,
+                                        **one(ts, start, {**common, "method": "forward"})})
+                fw = rows["forward"][-1]
+                line += (f"; forward {fw['success']} {fw['wall_s']:.1f} s obj "
+                         f"{fw['objective']}")
             # progress on stderr, also with --json (stdout holds only the record)
-            ms, fw = rows["multiple_shooting"][-1], rows["forward"][-1]
-            print(f"  {name} start {k + 1}/{n}: shooting {ms['success']} "
-                  f"{ms['wall_s']:.1f} s obj {ms['objective']}; forward {fw['success']} "
-                  f"{fw['wall_s']:.1f} s obj {fw['objective']}", file=sys.stderr, flush=True)
+            print(line, file=sys.stderr, flush=True)
         out[name] = case_record(rows)
     return out
 
