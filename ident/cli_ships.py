@@ -15,7 +15,7 @@ from .cli_common import (
 from .errors import UserError
 from .models.generic import GENERIC_KINDS
 from .outputs import check_output_file
-from .ships import check_ship, known_ships, load_ship, looks_like_file, ship_data, ship_from
+from .ships import check_ship, known_ships, looks_like_file, ship_data, ship_from
 from .simulation import simulate
 from .synth import synth_trialset, write_synth
 from .trials import list_trialsets, load_trialset
@@ -34,7 +34,9 @@ def register(sub, parser_class):
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_trials_show)
 
-    p = sub.add_parser("ships", help="the built-in ships")
+    p = sub.add_parser("ships", help="the built-in ships, or the ships of trial files")
+    p.add_argument("files", nargs="*", metavar="FILE",
+                   help="trial files whose ships to list (default: the built-in ships)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_ships)
 
@@ -98,15 +100,20 @@ def cmd_trials_show(args):
 
 def cmd_ships(args):
     rows = []
-    for name in known_ships():
-        ship = load_ship(name)
-        rows.append({"name": name, "title": ship.title, "L_m": ship.L,
-                     "cases": sorted(getattr(ship, "cases", ()) or []) or None,
-                     "states": len(ship.state_names), "parameters": len(ship.params)})
+    for source in args.files or known_ships():
+        ts = load_trialset(source)  # a file's errors name the file and field
+        ship = ship_from(source, None)  # a set with cases: its first case
+        row = {"name": ts.ship if args.files else source, "title": ship.title, "L_m": ship.L,
+               "cases": sorted(ts.cases) or None, "states": len(ship.state_names),
+               "parameters": len(ship.params)}
+        if args.files:
+            row = {"file": str(ts.file), **row}
+        rows.append(row)
     if args.json:
         emit_json(rows)
     else:
-        _table(rows, ["name", "L_m", "cases", "states", "parameters", "title"])
+        _table(rows, (["file"] if args.files else []) + ["name", "L_m", "cases", "states",
+                                                          "parameters", "title"])
     return 0
 
 

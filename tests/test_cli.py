@@ -46,6 +46,31 @@ def test_ships_and_params(capsys):
     assert {"unit", "value", "lo", "hi", "source"} <= set(n_r) and n_r["value"] == -0.049
 
 
+def test_ships_lists_cases_and_the_ships_of_trial_files(capsys, tmp_path):
+    """`ships` gives a ship's cases (herso1's five); `ships FILE` the ship a trial file
+    describes, built from its particulars (a longer copy of kvlcc2_l7 is longer); a file that
+    does not load is one line naming it, exit 1."""
+    import yaml
+
+    from shipident.trials import load_trialset
+
+    code, out, _ = run(capsys, "ships", "--json")
+    rows = {r["name"]: r for r in json.loads(out)}
+    assert rows["herso1"]["cases"] == [1, 2, 3, 4, 5] and rows["kvlcc2_l7"]["cases"] is None
+    with open(load_trialset("kvlcc2_l7").file, encoding="utf-8") as fh:
+        doc = yaml.safe_load(fh)
+    doc["particulars"]["Lpp_m"] = {"value": 7.7, "source": "a sister ship"}
+    doc["name"] = "sister"
+    own = tmp_path / "sister.yaml"
+    own.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    code, out, err = run(capsys, "ships", str(own), "--json")
+    assert code == 0, err
+    (row,) = json.loads(out)
+    assert row["file"] == str(own) and row["name"] == "kvlcc2_l7" and row["L_m"] == 7.7
+    code, out, err = run(capsys, "ships", str(tmp_path / "missing.yaml"))
+    assert code == 1 and "missing.yaml" in err and len(err.strip().splitlines()) == 1
+
+
 def test_simulate_json_contract(capsys, tmp_path):
     png = tmp_path / "turn.png"
     code, out, err = run(capsys, "simulate", "kvlcc2_l7", "turn:35", "--u0", "1.179", "--json",
