@@ -109,32 +109,49 @@ static void si_rk4(int calm, const double* x, const double* z, double h, double*
   for (i = 0; i < SI_NX; i++) xf[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
 }}
 
-/* The decoupled states (SI_ND of them, at si_d) on their own: y advanced by `span` seconds
-   in classical RK4 substeps of at most hs each. */
-static void si_sub_advance(int calm, double* y, const double* z, double span, double hs) {{
+/* The decoupled states' rate at the last y they were evaluated at (si_fd_at), valid within one
+   phase (their z): a rudder that holds its angle is evaluated at the same y over and over. */
+static double si_fd_y[SI_ND > 0 ? SI_ND : 1], si_fd_k[SI_ND > 0 ? SI_ND : 1];
+static int si_fd_valid;
+
+/* The decoupled states' rate k at y: the same function of the same y and z gives the same
+   value, so a repeated y takes the stored one (bitwise what the evaluation would give). */
+static void si_fd_at(int calm, const double* y, const double* z, double* k) {{
 #if SI_ND > 0
   const casadi_real* arg[{sz_arg}];
   casadi_real* res[{sz_res}];
   casadi_int iw[{sz_iw} + 1];
   casadi_real w[{sz_w} + 1];
+  /* the bits compared (memcmp): -0.0 and 0.0, equal as numbers, may give rates of other signs */
+  if (!si_fd_valid || memcmp(y, si_fd_y, sizeof si_fd_y) != 0) {{
+    arg[0] = y; arg[1] = z; res[0] = si_fd_k;
+    if (calm) si_fd_calm(arg, res, iw, w, 0); else si_fd(arg, res, iw, w, 0);
+    memcpy(si_fd_y, y, sizeof si_fd_y);
+    si_fd_valid = 1;
+  }}
+  memcpy(k, si_fd_k, sizeof si_fd_k);
+#endif
+}}
+
+/* The decoupled states (SI_ND of them, at si_d) on their own: y advanced by `span` seconds
+   in classical RK4 substeps of at most hs each. */
+static void si_sub_advance(int calm, double* y, const double* z, double span, double hs) {{
+#if SI_ND > 0
   double k1[SI_ND], k2[SI_ND], k3[SI_ND], k4[SI_ND], yt[SI_ND], hh;
   long long n = (long long) ceil(span / hs - 1e-9), m;
   int i;
   if (!(span > 0)) return;
   if (n < 1) n = 1;
   hh = span / n;
-  arg[1] = z;
-#define SI_FD(xin, out) arg[0] = xin; res[0] = out; \
-  if (calm) si_fd_calm(arg, res, iw, w, 0); else si_fd(arg, res, iw, w, 0);
   for (m = 0; m < n; m++) {{
     int moved = 0;
-    SI_FD(y, k1)
+    si_fd_at(calm, y, z, k1);
     for (i = 0; i < SI_ND; i++) yt[i] = y[i] + hh / 2 * k1[i];
-    SI_FD(yt, k2)
+    si_fd_at(calm, yt, z, k2);
     for (i = 0; i < SI_ND; i++) yt[i] = y[i] + hh / 2 * k2[i];
-    SI_FD(yt, k3)
+    si_fd_at(calm, yt, z, k3);
     for (i = 0; i < SI_ND; i++) yt[i] = y[i] + hh * k3[i];
-    SI_FD(yt, k4)
+    si_fd_at(calm, yt, z, k4);
     for (i = 0; i < SI_ND; i++) {{
       double yn = y[i] + hh / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
       moved |= yn != y[i];
@@ -144,7 +161,6 @@ static void si_sub_advance(int calm, double* y, const double* z, double span, do
        y, z and hh give the same result): the remaining substeps would repeat it exactly */
     if (!moved) break;
   }}
-#undef SI_FD
 #endif
 }}
 
@@ -333,6 +349,7 @@ CASADI_SYMBOL_EXPORT long long shipident_run(const double* in, double* out, long
     double t0 = t, gp = si_g(x, ev), tp = t;
     int hit = 0;
     si_pre(calm, u, p, e, z);
+    si_fd_valid = 0;  /* z changed: the stored rate is another phase's */
     if (method == 0) {{
       for (kg = 1; kg <= n_max && !hit; kg++, row++) {{
         double *rw = out + row * (SI_NX + 1), g;
