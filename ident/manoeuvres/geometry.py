@@ -24,6 +24,8 @@ A metric that the trajectory does not let us define is absent from the result, n
 NaN (a turn that never reaches 180 deg has no tactical diameter).
 """
 
+from bisect import bisect_left
+
 import numpy as np
 
 __all__ = ["Traj", "crossing_time", "value_at", "track_length", "fit_circle", "pitch_columns",
@@ -47,9 +49,11 @@ def _hits(lo, hi, direction):
     """Where a step from lo to hi (values minus the level) crosses it in `direction`. A row
     exactly at the level (an event row) ends the bracket that reaches it; a series that merely
     starts at the level has not crossed it."""
-    up = (lo < 0) & (hi >= 0)
-    down = (lo > 0) & (hi <= 0)
-    return up if direction > 0 else down if direction < 0 else up | down
+    if direction > 0:
+        return (lo < 0) & (hi >= 0)
+    if direction < 0:
+        return (lo > 0) & (hi <= 0)
+    return ((lo < 0) & (hi >= 0)) | ((lo > 0) & (hi <= 0))
 
 
 def _bracket(t, y, level, direction=0, after=None, brackets=None):
@@ -219,7 +223,7 @@ class Traj:
     def __init__(self, traj):
         self.df = traj
         self.t = _col(traj, "t")
-        if self.t.size and np.any(np.diff(self.t) < 0):
+        if self.t.size and (self.t[1:] < self.t[:-1]).any():
             raise ValueError("trajectory rows must be in time order")
         # Metrics count from the first order at t = 0; any approach rows before it are
         # ignored by starting every search there.
@@ -240,6 +244,19 @@ class Traj:
         return crossing_time(self.t, y, level, direction,
                              self.t_start if after is None else after)
 
+    def _value(self, y, t_star):
+        """`value_at(self.t, y, t_star)` for a float array y, the same arithmetic on the same
+        values without its conversions."""
+        t = self.t
+        if t.size == 0 or not (t.item(0) <= t_star <= t.item(-1)):
+            raise ValueError(f"t_star={t_star!r} is outside the time range of the trajectory")
+        i = int(t.searchsorted(t_star, side="left"))
+        t_hi = t.item(i)
+        if t_hi == t_star:
+            return y.item(i)
+        t_lo, y_lo = t.item(i - 1), y.item(i - 1)
+        return y_lo + (t_star - t_lo) / (t_hi - t_lo) * (y.item(i) - y_lo)
+
     def cross_col(self, name, level, direction=0, after=None, sign=1.0):
         """`cross` of the column `name` times `sign` (+1 or -1, exact), the same time to the
         last bit: the series' brackets of `level` are found in one scan and kept, for
@@ -249,8 +266,16 @@ class Traj:
         hit = self._brackets.get(key)
         if hit is None:
             y = self.col(name) if sign == 1.0 else sign * self.col(name)
-            d = y - level
-            hit = self._brackets[key] = (y, np.flatnonzero(_hits(d[:-1], d[1:], direction)))
+            # y - level has the sign of y against level (a difference of two doubles is zero
+            # only where they are equal): the brackets of `_hits` on y - level
+            lo, hi = y[:-1], y[1:]
+            if direction > 0:
+                found = (lo < level) & (hi >= level)
+            elif direction < 0:
+                found = (lo > level) & (hi <= level)
+            else:
+                found = ((lo < level) & (hi >= level)) | ((lo > level) & (hi <= level))
+            hit = self._brackets[key] = (y, found.nonzero()[0].tolist())
         t, (y, brackets) = self.t, hit
         after = self.t_start if after is None else after
         if t.size == 0 or after > t.item(-1):
@@ -260,23 +285,24 @@ class Traj:
             i0 = int(t.searchsorted(after, side="right"))
             if i0 == t.size:
                 return None  # only the cut point itself is left
-            lo, hi = value_at(t, y, after) - level, y.item(i0) - level
+            lo, hi = self._value(y, after) - level, y.item(i0) - level
             if _hits(lo, hi, direction):
                 frac = -lo / (hi - lo)
                 return after + frac * (t.item(i0) - after)
         elif t.size < 2:
             return None
-        j = int(brackets.searchsorted(i0))
-        if j == brackets.size:
+        # the brackets as a list: bisect on a few dozen ints beats a numpy call
+        j = bisect_left(brackets, i0)
+        if j == len(brackets):
             return None
-        i = int(brackets[j])
+        i = brackets[j]
         lo, hi = y.item(i) - level, y.item(i + 1) - level
         frac = -lo / (hi - lo)
         t_i = t.item(i)
         return t_i + frac * (t.item(i + 1) - t_i)
 
     def at(self, name, t_star):
-        return value_at(self.t, self.col(name), t_star)
+        return self._value(self.col(name), t_star)
 
     def track_to(self, t_star):
         """Path length (m) from t = 0 to t_star."""
