@@ -265,18 +265,19 @@ class Traj:
         key = (name, sign, level, direction)
         hit = self._brackets.get(key)
         if hit is None:
-            y = self.col(name) if sign == 1.0 else sign * self.col(name)
-            # y - level has the sign of y against level (a difference of two doubles is zero
-            # only where they are equal): the brackets of `_hits` on y - level
-            lo, hi = y[:-1], y[1:]
-            if direction > 0:
-                found = (lo < level) & (hi >= level)
-            elif direction < 0:
-                found = (lo > level) & (hi <= level)
+            # sign * y - level has the sign of y - sign * level times sign (negation is exact,
+            # and a difference of two doubles is zero only where they are equal): the
+            # brackets of `_hits` on sign * y - level, found on y itself
+            col = self.col(name)
+            lo, hi, lev, up = col[:-1], col[1:], sign * level, sign * direction
+            if up > 0:
+                found = (lo < lev) & (hi >= lev)
+            elif up < 0:
+                found = (lo > lev) & (hi <= lev)
             else:
-                found = ((lo < level) & (hi >= level)) | ((lo > level) & (hi <= level))
-            hit = self._brackets[key] = (y, found.nonzero()[0].tolist())
-        t, (y, brackets) = self.t, hit
+                found = ((lo < lev) & (hi >= lev)) | ((lo > lev) & (hi <= lev))
+            hit = self._brackets[key] = (col, found.nonzero()[0].tolist())
+        t, (col, brackets) = self.t, hit
         after = self.t_start if after is None else after
         if t.size == 0 or after > t.item(-1):
             return None
@@ -285,7 +286,7 @@ class Traj:
             i0 = int(t.searchsorted(after, side="right"))
             if i0 == t.size:
                 return None  # only the cut point itself is left
-            lo, hi = self._value(y, after) - level, y.item(i0) - level
+            lo, hi = sign * self._value(col, after) - level, sign * col.item(i0) - level
             if _hits(lo, hi, direction):
                 frac = -lo / (hi - lo)
                 return after + frac * (t.item(i0) - after)
@@ -296,7 +297,7 @@ class Traj:
         if j == len(brackets):
             return None
         i = brackets[j]
-        lo, hi = y.item(i) - level, y.item(i + 1) - level
+        lo, hi = sign * col.item(i) - level, sign * col.item(i + 1) - level
         frac = -lo / (hi - lo)
         t_i = t.item(i)
         return t_i + frac * (t.item(i + 1) - t_i)
