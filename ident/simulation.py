@@ -204,11 +204,16 @@ class _Run:
         self.method, self.rtol, self.atol = method, rtol, atol
         self.p, self.e = _frozen(p), _frozen(e)
         self.names = ship.state_names
-        self.idx = {n: i for i, n in enumerate(self.names)}
-        self.ui = {n: i for i, n in enumerate(ship.control_names)}
+        # the index maps and the phases' control vectors depend on the ship and the base
+        # controls only: kept in the memo, for every run of a set-up alike
+        maps = self.memo.get(("maps", id(ship), id(u_base)))
+        if maps is None or maps[0] is not ship or maps[1] is not u_base:
+            maps = self.memo[("maps", id(ship), id(u_base))] = (
+                ship, u_base, {n: i for i, n in enumerate(self.names)},
+                {n: i for i, n in enumerate(ship.control_names)}, {})
+        self.idx, self.ui, self._controls = maps[2:]
         self.chunks = []  # (times, states k x nx, events, phase names)
         self.events = []
-        self._controls = {}
 
     def g(self, X, expr):
         """Event expression on states X (nx x k)."""
@@ -284,14 +289,13 @@ class _Run:
         if rows is None:
             phase = phases[int(info[0])]
             self._fail(phase, int(info[1]), float(info[2]))
-        ends = info[3:].astype(int)
         events, names = [""] * len(rows), []
         start = 0
-        for phase, end in zip(phases, ends):
+        for phase, end in zip(phases, info[3:].astype(int).tolist()):
             ev = phase.event
             events[end - 1] = ev.name
-            names += [phase.name] * int(end - start)
-            self.events.append((ev.name, float(rows[end - 1, 0]), phase.name))
+            names += [phase.name] * (end - start)
+            self.events.append((ev.name, rows.item(end - 1, 0), phase.name))
             start = end
         self.chunks.append((rows[:, 0], rows[:, 1:], events, names))
         return rows[-1, 1:].copy(), float(rows[-1, 0])
@@ -359,7 +363,7 @@ class _Run:
 
     def frame(self):
         times = np.concatenate([c[0] for c in self.chunks])
-        states = np.vstack([c[1] for c in self.chunks])
+        states = np.concatenate([c[1] for c in self.chunks])  # every chunk's states are 2-D
         events, phases = [], []
         for c in self.chunks:
             events += c[2]
