@@ -137,7 +137,6 @@ class Turn(Manoeuvre):
         """
         psi = tr.col("psi")
         s = _turn_sign(self, psi)
-        heading = s * psi  # heading change in the turning direction, rad
         out = {}
         t90 = tr.cross_col("psi", math.pi / 2, +1, sign=s)
         if t90 is not None:
@@ -146,7 +145,11 @@ class Turn(Manoeuvre):
         t180 = tr.cross_col("psi", math.pi, +1, sign=s)
         if t180 is not None:
             out["tactical_diameter_m"] = abs(tr.at("y0", t180))
-        if heading[tr.t >= tr.t_start].max() >= STEADY_TURN_HEADING_RAD - _HEADING_TOL_RAD:
+        # the largest heading change in the turning direction (rad) from t = 0 (rows are in
+        # time order); s * max or -min of psi: negation is exact
+        run = psi[int(tr.t.searchsorted(tr.t_start, side="left")):]
+        reached = run.max() if s > 0 else -run.min()
+        if reached >= STEADY_TURN_HEADING_RAD - _HEADING_TOL_RAD:
             u, v, r, U = (float(tr.col(c)[-1]) for c in ("u", "v", "r", "U"))
             if r != 0.0:
                 out["turning_radius_m"] = U / abs(r)
