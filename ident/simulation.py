@@ -53,6 +53,17 @@ CHUNK = 64  # steps per call of the sweep (the Python path)
 #: twice the time (0.7 s against 0.35 s of gcc for that ship); -O2 or -O3 alone gain 0-5 %
 CC_OPT = "-O3 -fno-math-errno -fno-semantic-interposition"
 EVENT_TOL = 1e-5  # s, event time tolerance of the root refinement
+#: the absolute tolerance of the decoupled states (the steering gear's rudder angle) as a
+#: multiple of their scale's (`tolerances`). Their error term is not their own error (their
+#: RK4 substeps give their increment) but DP5's quadrature of their rate against that
+#: increment, which flags a rate that is not smooth within the step (the rudder reaching its
+#: order). At 1 that flag held a zig-zag's steps to about h / 2 for as long as the rudder
+#: moved; at 100 the KVLCC2 L7 20/20 zig-zag takes 31 % fewer right-hand-side evaluations (832
+#: against 1198), the 35-degree turn 7 % fewer (298 against 322), and every metric of the
+#: regression table stays within 7.4e-5 of the converged reference (the worst, a herso1
+#: acceleration's, unchanged; the zig-zags' overshoots 6.3e-5 at most, 1.4e-5 at 1; 30 gave
+#: 6.0e-5 for 9 % more evaluations than 100)
+DECOUPLED_TOL = 100.0
 
 
 def rk4_step(rhs):
@@ -126,6 +137,7 @@ class Integrator:
         self.step_sx = step  # differentiable (the compiled library holds no derivatives)
         self.driver = None
         split = phasedriver.functions(rhs)
+        self.decoupled = tuple(phasedriver.decoupled(rhs))  # the states advanced on their own
         lib = _compile(rhs.name() + "_integrator", split, opt=CC_OPT,
                        extra=phasedriver.source(rhs, split), symbols=("shipident_run",))
         if lib is not None:
@@ -610,11 +622,14 @@ def _prepared(ship, manoeuvre, u0, rps, rudder_rate, case, conditions, overrides
 def tolerances(ship, U0, x0, rtol=RTOL):
     """Absolute tolerances of the error-controlled steps, per state in its unit: rtol times
     the state's natural scale (speeds U0, yaw rate U0 / L, positions L, angles 1 rad, other
-    states the larger of their initial magnitude and 1)."""
+    states the larger of their initial magnitude and 1), DECOUPLED_TOL times that for the
+    states the driver advances on their own (`phasedriver.decoupled`)."""
     L = ship.L
     scale = {"u": U0, "v": U0, "r": U0 / L, "x0": L, "y0": L, "psi": 1.0, "delta": 1.0}
-    return rtol * np.array([scale.get(n, max(abs(float(v)), 1.0))
+    atol = rtol * np.array([scale.get(n, max(abs(float(v)), 1.0))
                             for n, v in zip(ship.state_names, x0)])
+    atol[list(Integrator.of(ship).decoupled)] *= DECOUPLED_TOL
+    return atol
 
 
 def run_setup(setup, method="rk4"):
