@@ -364,13 +364,14 @@ def peak_value(t, y, ends=None):
     drop to its lower neighbour (so on any parabola sampled evenly with its largest sample in
     the middle) and by at most PEAK_RISE of its value: rows that do not resolve a smooth peak
     (a kink such as |v| through zero, a jump, noise in measured rows) keep the rows' maximum."""
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
     i = int(np.argmax(y))
-    best = float(y[i])
+    best = y.item(i)
     for j in (i - 1, i, i + 1):
         if not 0 < j < len(y) - 1 or (ends is not None and ends(j)):
             continue
-        t0, t1, t2 = float(t[j - 1]), float(t[j]), float(t[j + 1])
-        y0, y1, y2 = float(y[j - 1]), float(y[j]), float(y[j + 1])
+        t0, t1, t2 = t.item(j - 1), t.item(j), t.item(j + 1)
+        y0, y1, y2 = y.item(j - 1), y.item(j), y.item(j + 1)
         a, b = t1 - t0, t2 - t1
         if not min(a, b) > 1e-6 * max(a, b):
             continue
