@@ -107,6 +107,18 @@ def test_a_steady_turn_takes_few_steps(ship):
     assert nfev_dp < nfev_rk4 / 4
 
 
+def test_the_steering_gears_looser_flag_saves_steps_of_a_zigzag(ship, monkeypatch):
+    fine = _fine(ship, "zigzag:20/20").metrics
+    loose, nfev_loose = _dp54(ship, "zigzag:20/20", S.RTOL)
+    monkeypatch.setattr(S, "DECOUPLED_TOL", 1.0)
+    tight, nfev_tight = _dp54(ship, "zigzag:20/20", S.RTOL)
+    # the rudder's term in the error norm only flags a rate that is not smooth within a step:
+    # at DECOUPLED_TOL times its scale the zig-zag takes about 30 % fewer evaluations (832
+    # against 1198) and stays within the simulator's stated accuracy, like the tighter flag
+    assert nfev_loose < 0.8 * nfev_tight
+    assert _worst(loose.metrics, fine) < 1e-4 and _worst(tight.metrics, fine) < 1e-4
+
+
 def test_without_a_compiler_simulate_takes_rk4_at_half_the_step(ship, monkeypatch):
     ref = _fine(ship, "turn:35").metrics
     fast = S.simulate(ship, "turn:35", u0=U0, rps=RPS)
