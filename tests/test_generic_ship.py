@@ -284,13 +284,17 @@ def test_bad_input_is_one_line_exit_1(capsys, tmp_path, what, change, words):
         assert str(path) in lines[0] and all(w in lines[0] for w in words), (what, lines[0])
 
 
-def test_model_section_is_refused_for_a_builtin_ship():
-    """herso1 is built by its own code: a model: section is refused (the built-in ships built
-    by a generic kind: tests/test_builtin_ships_as_data.py)."""
+def test_builtin_ships_carry_the_validity_notes_of_their_kinds():
+    """Every built-in ship is built by a generic kind now, so it carries the kind's validity
+    notes: herso1's prismatic coefficient is beyond Holtrop & Mennen's 0.85, the KVLCC2
+    model (every MMG value given, no estimate made) has none; a second `model:` key in a
+    trial file is refused, naming the line."""
+    assert load_ship("kvlcc2_l7").validity == []
+    (note,) = load_ship("herso1").validity
+    assert "Holtrop & Mennen" in note and "0.85" in note
     text = Path(load_trialset("herso1").file).read_text(encoding="utf-8") + "model: {}\n"
-    with pytest.raises(Exception, match="is for the generic kinds"):
+    with pytest.raises(Exception, match="duplicate key 'model'"):
         parse_trialset(text)
-    assert load_ship("kvlcc2_l7").validity == []  # built-in ships carry no validity notes
 
 
 def test_generic_kind_by_name_points_to_the_template(capsys):
