@@ -245,17 +245,8 @@ class Traj:
                              self.t_start if after is None else after)
 
     def _value(self, y, t_star):
-        """`value_at(self.t, y, t_star)` for a float array y, the same arithmetic on the same
-        values without its conversions."""
-        t = self.t
-        if t.size == 0 or not (t.item(0) <= t_star <= t.item(-1)):
-            raise ValueError(f"t_star={t_star!r} is outside the time range of the trajectory")
-        i = int(t.searchsorted(t_star, side="left"))
-        t_hi = t.item(i)
-        if t_hi == t_star:
-            return y.item(i)
-        t_lo, y_lo = t.item(i - 1), y.item(i - 1)
-        return y_lo + (t_star - t_lo) / (t_hi - t_lo) * (y.item(i) - y_lo)
+        """`value_at(self.t, y, t_star)` (y a float array: its conversion costs nothing)."""
+        return value_at(self.t, y, t_star)
 
     def cross_col(self, name, level, direction=0, after=None, sign=1.0):
         """`cross` of the column `name` times `sign` (+1 or -1, exact), the same time to the
